@@ -14,7 +14,7 @@ service converts it field for field (sim never imports fcsitl).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from pydantic import Field
@@ -33,8 +33,7 @@ class NavigatorNoise(StrictModel):
     correlation_time_s: float = Field(default=0.0, ge=0.0, le=100.0)  # 0 = white
 
 
-@dataclass(frozen=True, slots=True)
-class NavigationEstimate:
+class NavigationEstimate(NamedTuple):
     """Navigation output (NED/FRD, SI). Same field names as fcsitl StateEstimate."""
 
     t_s: float

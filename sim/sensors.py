@@ -3,7 +3,7 @@
 IMU   specific force f = R^T (a - g e_down) in FRD (m/s^2; reads (0, 0, -g) at rest) and
       gyro = omega_frd (rad/s), each + bias + N(0, sigma^2) per sample.
 GPS   geodetic lat/lon (deg) / alt (m AMSL) from NED position about a home point via
-      pymap3d.ned2geodetic, NED velocity; noise on NED position and velocity; fix type 3,
+      sim/geodesy.py (exact WGS-84), NED velocity; noise on NED position and velocity; fix type 3,
       satellites, eph/epv (m) as configured.
 Baro  pressure altitude (m AMSL) + noise, pressure from the ISA troposphere formula
       p = 101325 (1 - 2.25577e-5 h)^5.25588 Pa, temperature 15 C - 6.5 K/km.
@@ -17,15 +17,15 @@ are per sample (not densities).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
-import pymap3d
 from pydantic import Field
 
 from sim.battery import BatterySample
 from sim.config_io import StrictModel
 from sim.faults import FaultSet, FaultUnit
+from sim.geodesy import LocalTangentPlane
 from sim.plant import Plant
 from sim.types import TruthState, Vec3
 
@@ -81,15 +81,13 @@ class SensorsConfig(StrictModel):
     battery: BatteryMonitorConfig = BatteryMonitorConfig()
 
 
-@dataclass(frozen=True, slots=True)
-class ImuSample:
+class ImuSample(NamedTuple):
     t_s: float
     specific_force_frd_m_s2: Vec3
     angular_velocity_frd_rad_s: Vec3
 
 
-@dataclass(frozen=True, slots=True)
-class GpsSample:
+class GpsSample(NamedTuple):
     t_s: float
     latitude_deg: float
     longitude_deg: float
@@ -101,22 +99,19 @@ class GpsSample:
     epv_m: float
 
 
-@dataclass(frozen=True, slots=True)
-class BaroSample:
+class BaroSample(NamedTuple):
     t_s: float
     pressure_Pa: float
     altitude_m: float
     temperature_C: float
 
 
-@dataclass(frozen=True, slots=True)
-class MagSample:
+class MagSample(NamedTuple):
     t_s: float
     field_frd_gauss: Vec3
 
 
-@dataclass(frozen=True, slots=True)
-class SensorReadings:
+class SensorReadings(NamedTuple):
     """Samples that became due at one poll; None where none was due or the sensor failed."""
 
     imu: ImuSample | None = None
@@ -165,9 +160,19 @@ class SensorSuite:
         self._rng = rng
         self._pool: list[float] = []
         self._pool_index = 0
-        self._clocks = {
-            name: _Clock(getattr(config, name).rate_hz) for name in ("imu", "gps", "baro", "mag", "battery")
-        }
+        home = config.home
+        self._home_plane = LocalTangentPlane(home.latitude_deg, home.longitude_deg, home.altitude_m)
+        # Per sensor, in SensorReadings order: its clock, the fault units that silence it, its sampler.
+        self._sensors = tuple(
+            (_Clock(getattr(config, name).rate_hz), units, getattr(self, f"_sample_{name}"))
+            for name, units in (
+                ("imu", (FaultUnit.ACCEL, FaultUnit.GYRO)),
+                ("gps", (FaultUnit.GPS,)),
+                ("baro", (FaultUnit.BARO,)),
+                ("mag", (FaultUnit.MAG,)),
+                ("battery", (FaultUnit.BATTERY,)),
+            )
+        )
 
     @property
     def faults(self) -> FaultSet:
@@ -185,28 +190,23 @@ class SensorSuite:
             self._pool_index = 0
         i = self._pool_index
         self._pool_index = i + n
+        if n == 3:
+            a, b, c = self._pool[i:i + 3]
+            return (sigma * a, sigma * b, sigma * c)
         return tuple(sigma * v for v in self._pool[i:i + n])
 
     def poll(self) -> SensorReadings:
-        """Samples due at the plant's current time."""
+        """Samples due at the plant's current time (a sensor with an active OFF fault is silent)."""
         truth = self.plant.truth
         t = truth.t_s
-        out = {}
-        for name, unit in (
-            ("imu", FaultUnit.ACCEL),
-            ("gps", FaultUnit.GPS),
-            ("baro", FaultUnit.BARO),
-            ("mag", FaultUnit.MAG),
-            ("battery", FaultUnit.BATTERY),
-        ):
-            if self._clocks[name].due(t) and not self._failed(name, unit, t):
-                out[name] = getattr(self, f"_sample_{name}")(truth)
-        return SensorReadings(**out)
-
-    def _failed(self, name: str, unit: FaultUnit, t: float) -> bool:
-        if name == "imu":
-            return self.faults.is_failed(FaultUnit.ACCEL, 1, t) or self.faults.is_failed(FaultUnit.GYRO, 1, t)
-        return self.faults.is_failed(unit, 1, t)
+        faults = self.plant.faults
+        check_faults = len(faults) > 0
+        return SensorReadings(*(
+            sample(truth)
+            if clock.due(t) and not (check_faults and any(faults.is_failed(u, 1, t) for u in units))
+            else None
+            for clock, units, sample in self._sensors
+        ))
 
     def _sample_imu(self, truth: TruthState) -> ImuSample:
         c = self.config.imu
@@ -224,11 +224,10 @@ class SensorSuite:
 
     def _sample_gps(self, truth: TruthState) -> GpsSample:
         c = self.config.gps
-        home = self.config.home
         n, e, d = (p + w for p, w in zip(truth.position_ned_m, self._noise(c.position_noise_m)))
-        lat, lon, alt = pymap3d.ned2geodetic(n, e, d, home.latitude_deg, home.longitude_deg, home.altitude_m)
+        lat, lon, alt = self._home_plane.to_geodetic(n, e, d)
         vel = tuple(v + w for v, w in zip(truth.velocity_ned_m_s, self._noise(c.velocity_noise_m_s)))
-        return GpsSample(truth.t_s, float(lat), float(lon), float(alt), vel, 3, c.satellites, c.eph_m, c.epv_m)
+        return GpsSample(truth.t_s, lat, lon, alt, vel, 3, c.satellites, c.eph_m, c.epv_m)
 
     def _sample_baro(self, truth: TruthState) -> BaroSample:
         c = self.config.baro

@@ -7,14 +7,13 @@ Vectors are plain tuples of floats so that they are cheap to build in the per-st
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 
 
-@dataclass(frozen=True, slots=True)
-class MotorCommand:
+class MotorCommand(NamedTuple):
     """Per-motor command, PX4 motor order (see sim/README.md).
 
     normalised: 0..1 per motor; the rotor-speed setpoint is w_max*sqrt(u), so the steady-state
@@ -25,8 +24,7 @@ class MotorCommand:
     normalised: tuple[float, float, float, float]
 
 
-@dataclass(frozen=True, slots=True)
-class WrenchCommand:
+class WrenchCommand(NamedTuple):
     """Idealised actuation: total thrust along body -z (N, >= 0) and body torques (N m, FRD).
 
     Used by paper set-ups whose model takes thrust and torques directly (seed 001). Motor
@@ -40,8 +38,7 @@ class WrenchCommand:
 PlantCommand = MotorCommand | WrenchCommand
 
 
-@dataclass(frozen=True, slots=True)
-class TruthState:
+class TruthState(NamedTuple):
     """Plant ground truth. Read only by telemetry, logs, metrics and tests, never by laws."""
 
     t_s: float

@@ -63,6 +63,7 @@ class CascadeController:
         self._command = AttitudeCommand(self._hover_N, 0.0, 0.0, 0.0)
         self._tick = 0
         self._nonfinite_events = 0
+        self._internals: ControllerInternals | None = None  # built once per tick, on demand
 
     def reset(self, estimate: StateEstimate) -> None:
         """Re-arm both laws at the estimate; the next tick runs the position law."""
@@ -72,6 +73,7 @@ class CascadeController:
         heading = yaw_of(estimate.quaternion_wxyz)
         self._command = AttitudeCommand(self._hover_N, 0.0, 0.0, heading if _isfinite(heading) else 0.0)
         self._tick = 0
+        self._internals = None
 
     def _safe_command(self, estimate: StateEstimate) -> AttitudeCommand:
         self._nonfinite_events += 1
@@ -81,6 +83,7 @@ class CascadeController:
 
     def update(self, estimate: StateEstimate, setpoint: TrajectorySetpoint) -> PlantCommand:
         """One tick: position law on its divider, attitude law, allocation -> plant command."""
+        self._internals = None
         if not _estimate_finite(estimate):
             return self._hover_tick()
         if self._tick % self.position_divider == 0:
@@ -98,6 +101,7 @@ class CascadeController:
 
     def update_attitude(self, estimate: StateEstimate, command: AttitudeCommand) -> PlantCommand:
         """Attitude-only tick (offboard attitude targets): bypasses the position law."""
+        self._internals = None
         if not _estimate_finite(estimate):
             return self._hover_tick()
         if not (
@@ -139,10 +143,13 @@ class CascadeController:
 
     def internals(self) -> ControllerInternals:
         """Merged disturbance estimates, sliding variables (x, y, z, roll, pitch, yaw) and the
-        laws' own "extra" figures (e.g. event counts), next to the cascade's."""
+        laws' own "extra" figures (e.g. event counts), next to the cascade's; built once per tick
+        (callers must not modify it)."""
+        if self._internals is not None:
+            return self._internals
         pos = self.position_law.internals()
         att = self.attitude_law.internals()
-        return ControllerInternals(
+        self._internals = ControllerInternals(
             disturbance_estimate={
                 **pos.get("disturbance_estimate", {}), **att.get("disturbance_estimate", {})
             },
@@ -157,3 +164,4 @@ class CascadeController:
                 "yaw_cmd_rad": self._command.yaw_rad,
             },
         )
+        return self._internals

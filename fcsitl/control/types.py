@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
@@ -16,8 +17,7 @@ NAN = float("nan")
 NAN3: Vec3 = (NAN, NAN, NAN)
 
 
-@dataclass(frozen=True, slots=True)
-class StateEstimate:
+class StateEstimate(NamedTuple):
     """What the controller knows of the vehicle (never plant truth itself)."""
 
     t_s: float
@@ -27,8 +27,7 @@ class StateEstimate:
     angular_velocity_frd_rad_s: Vec3
 
 
-@dataclass(frozen=True, slots=True)
-class TrajectorySetpoint:
+class TrajectorySetpoint(NamedTuple):
     """Position-loop reference (PX4 trajectory_setpoint semantics).
 
     NaN position components are not controlled (velocity control on that axis); NaN
@@ -43,8 +42,7 @@ class TrajectorySetpoint:
     yaw_rate_rad_s: float = NAN
 
 
-@dataclass(frozen=True, slots=True)
-class AttitudeCommand:
+class AttitudeCommand(NamedTuple):
     """Output of a position law, input of an attitude law.
 
     Euler angles are ZYX (yaw, pitch, roll) of body FRD relative to NED. The rates and
@@ -59,8 +57,7 @@ class AttitudeCommand:
     euler_acceleration_rad_s2: Vec3 = (0.0, 0.0, 0.0)
 
 
-@dataclass(frozen=True, slots=True)
-class AppliedWrench:
+class AppliedWrench(NamedTuple):
     """The thrust and body torques actually applied after allocation and saturation.
 
     Observers are fed this (nptsm.md section 9.4), not what the laws asked for.

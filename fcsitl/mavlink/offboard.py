@@ -4,7 +4,7 @@ SET_POSITION_TARGET_LOCAL_NED frames: LOCAL_NED (1); LOCAL_OFFSET_NED (7, positi
 the current one); BODY_NED (8) and BODY_OFFSET_NED (9): position offset, velocity and
 acceleration are rotated by the current yaw only (as PX4 does) and yaw is relative to the
 current heading. SET_POSITION_TARGET_GLOBAL_INT: degE7 lat/lon, altitude AMSL (GLOBAL_INT)
-or above home (GLOBAL_RELATIVE_ALT_INT), converted around home with pymap3d.
+or above home (GLOBAL_RELATIVE_ALT_INT), converted around home (exact WGS-84, sim/geodesy.py).
 SET_ATTITUDE_TARGET: quaternion (w, x, y, z; renormalised), body rates rad/s, thrust 0..1.
 Ignored fields (type_mask) become NaN. A field that is used must be finite and in range, else
 the whole message is refused (the caller counts it; nothing reaches the vehicle).
@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 
-import pymap3d
 from pymavlink.dialects.v20 import common as mavlink
 
 from fcsitl.mavlink.telemetry import euler_zyx_rad
@@ -23,6 +22,7 @@ from fcsitl.vehicle.interface import (
     OffboardPositionTarget,
     VehicleSnapshot,
 )
+from sim.geodesy import geodetic_to_ned
 
 M = mavlink
 NAN = math.nan
@@ -138,13 +138,13 @@ def decode_global_int(msg: mavlink.MAVLink_set_position_target_global_int_messag
     error = error or kin_error or yaw_error
     if error:
         return error
-    n, e, d = pymap3d.geodetic2ned(
+    ned = geodetic_to_ned(
         home.latitude_deg if math.isnan(lat) else lat,
         home.longitude_deg if math.isnan(lon) else lon,
         home.altitude_amsl_m if math.isnan(alt) else alt,
         home.latitude_deg, home.longitude_deg, home.altitude_amsl_m,
     )
-    offset, far = _pick("position", mask, _POS_BITS, (float(n), float(e), float(d)), MAX_OFFSET_M)
+    offset, far = _pick("position", mask, _POS_BITS, ned, MAX_OFFSET_M)
     if far:
         return "position too far from home"
     position = tuple(o + h for o, h in zip(offset, home.position_ned_m))

@@ -2,7 +2,8 @@
 
 `Pacer(speedup)` maps sim time t_s to the wall deadline wall0 + t_s / speedup. speedup 0 means
 lockstep (as fast as the CPU allows): no waiting, only a cooperative yield so the endpoints'
-tasks run. Lateness = wall time at which a tick actually started minus its deadline; a tick
+tasks run, once per `LOCKSTEP_YIELD_S` of wall time (a yield costs more than a tick's
+bookkeeping; input waits at most that long before the loop reads it). Lateness = wall time at which a tick actually started minus its deadline; a tick
 later than `miss_threshold_s` counts as a deadline miss. Statistics are kept in a fixed-size
 ring so memory stays bounded on long runs.
 """
@@ -31,6 +32,7 @@ class Pacer:
     """Waits until each tick's wall deadline (speedup > 0) or just yields (speedup 0)."""
 
     _SPIN_S = 0.0004  # final stretch done by a short busy wait: the event loop wakes late
+    LOCKSTEP_YIELD_S = 0.0005  # lockstep: wall time between two yields to the event loop
 
     def __init__(
         self,
@@ -50,6 +52,7 @@ class Pacer:
         self._count = 0
         self._misses = 0
         self._cached: RealTimeStats | None = None
+        self._next_yield_s = -math.inf
 
     @property
     def lockstep(self) -> bool:
@@ -64,7 +67,10 @@ class Pacer:
     async def wait_for(self, sim_t_s: float) -> None:
         """Return when the tick for `sim_t_s` is due; record its lateness."""
         if self.lockstep:
-            await asyncio.sleep(0)
+            now = self._clock()
+            if now >= self._next_yield_s:
+                await asyncio.sleep(0)
+                self._next_yield_s = self._clock() + self.LOCKSTEP_YIELD_S
             return
         due = self.deadline(sim_t_s)
         remaining = due - self._clock()

@@ -63,6 +63,7 @@ from sim.sensors import (
 from sim.types import MotorCommand, WrenchCommand
 
 NAN3 = (math.nan, math.nan, math.nan)
+ACTUATOR_CHECK_PERIOD_S = 0.02  # actuator-failure detection at 50 Hz (its filter has tau 0.3 s)
 
 
 @dataclass(frozen=True, slots=True)
@@ -216,6 +217,7 @@ class VehicleRuntime:
         self._last_hb_sim: float | None = None
         self._inputs_key: tuple | None = None
         self._inputs: VehicleInputs | None = None
+        self._next_actuator_check_s = 0.0
         # Zenoh telemetry (fcsitl/zenoh/): None when off or unavailable (warned).
         self.telemetry, self.zenoh_endpoints = attach_telemetry(self)
 
@@ -269,12 +271,15 @@ class VehicleRuntime:
         hb = self.endpoint.last_gcs_heartbeat_wall_s
         if hb is not None and hb != self._last_hb_wall:
             self._last_hb_wall, self._last_hb_sim = hb, t
-        actuator_failed = self.actuators.update(
-            t, self.vehicle.armed, self.vehicle.landed_state() is LandedState.IN_AIR,
-            nav.quaternion_wxyz,
-            self.controller.internals(), float(self.params["FC_ACT_FAIL_THR"]),
-            float(self.params["FC_ACT_FAIL_T"]),
-        )
+        if t + 1e-9 >= self._next_actuator_check_s:
+            self._next_actuator_check_s = t + ACTUATOR_CHECK_PERIOD_S
+            self.actuators.update(
+                t, self.vehicle.armed, self.vehicle.landed_state() is LandedState.IN_AIR,
+                nav.quaternion_wxyz,
+                self.controller.internals(), float(self.params["FC_ACT_FAIL_THR"]),
+                float(self.params["FC_ACT_FAIL_T"]),
+            )
+        actuator_failed = self.actuators.failed
         key = (self.monitor.version, self._last_hb_sim, actuator_failed)
         if key != self._inputs_key:  # rebuilt only when a sensor reading or the link changed
             self._inputs_key = key

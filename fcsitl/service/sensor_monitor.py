@@ -12,7 +12,7 @@ import math
 from fcsitl.vehicle.interface import BatteryState, GpsFix, SensorHealth
 from sim.sensors import SensorReadings
 
-NAMES = ("imu", "gps", "baro", "mag", "battery")
+NAMES: tuple[str, ...] = SensorReadings._fields  # ("imu", "gps", "baro", "mag", "battery")
 
 
 class SensorMonitor:
@@ -28,17 +28,18 @@ class SensorMonitor:
 
     def update(self, t_s: float, readings: SensorReadings) -> None:
         """Record the samples that arrived at this poll (sim time t_s)."""
-        for name in NAMES:
-            sample = getattr(readings, name)
+        last_t = self._last_t
+        for name, sample in zip(NAMES, readings):  # SensorReadings is in NAMES order
             if sample is not None:
-                self._last_t[name] = sample.t_s
+                last_t[name] = sample.t_s
         if readings.gps is not None:
             self._gps = readings.gps
             self.version += 1
         if readings.battery is not None:
             self._battery = readings.battery
             self.version += 1
-        alive = tuple(self._alive(name, t_s) for name in NAMES)
+        timeout = self.timeout_s
+        alive = tuple(t_s - last_t[name] <= timeout for name in NAMES)
         if alive != self._alive_now:
             self._alive_now = alive
             self.version += 1

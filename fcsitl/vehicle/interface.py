@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 from fcsitl.control.types import NAN, ControllerInternals, Quat, Vec3
 
@@ -155,8 +155,7 @@ class HomePosition:
     position_ned_m: Vec3
 
 
-@dataclass(frozen=True, slots=True)
-class MissionProgress:
+class MissionProgress(NamedTuple):
     current_seq: int = 0
     total: int = 0  # 0 = no mission
     state: int = 1  # MISSION_STATE: 1 NO_MISSION, 2 NOT_STARTED, 3 ACTIVE, 4 PAUSED, 5 COMPLETE

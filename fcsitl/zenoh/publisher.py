@@ -1,7 +1,8 @@
 """Publish one vehicle's telemetry keys on sim time and answer its queryables.
 
 Called once per control tick (`on_tick`) from the control loop. Cost per tick when nothing is
-due: one schedule check and two cheap change signatures; per published sample: build and
+due: one comparison with the schedule's earliest due time, and every 20 ms of sim time two
+cheap change signatures; per published sample: build and
 validate the pydantic payload, serialise to JSON (pydantic's native encoder) and one Zenoh put
 with CongestionControl.DROP, so a slow or absent subscriber never blocks the loop (measured by
 scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
@@ -11,6 +12,7 @@ Queryables run on Zenoh's threads and only read cached bytes or thread-safe snap
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -37,6 +39,7 @@ from sim.types import TruthState
 logger = logging.getLogger(__name__)
 JSON = zenoh.Encoding.APPLICATION_JSON
 KEYS = ("state", "status", "control", "observer", "faults", "truth")
+CHANGE_CHECK_PERIOD_S = 0.02  # status/faults change detection period (sim s): 20 ms latency at most
 
 
 class TelemetrySource(Protocol):
@@ -85,6 +88,7 @@ class TelemetryPublisher:
         self._latest_state: bytes | None = None
         self._status_signature: tuple | None = None
         self._faults_signature: tuple | None = None
+        self._next_change_check_s = -math.inf
         self._queryables = [
             session.declare_queryable(f"{prefix}/params", self._on_params),
             session.declare_queryable(f"{prefix}/info", self._on_info),
@@ -93,20 +97,23 @@ class TelemetryPublisher:
 
     # -- per tick ------------------------------------------------------------------------------
     def on_tick(self, t_s: float, truth: TruthState) -> None:
-        """Publish the keys due at sim time `t_s` (status/faults also on change)."""
+        """Publish the keys due at sim time `t_s`; status/faults also when they changed (looked
+        at every CHANGE_CHECK_PERIOD_S of sim time)."""
         start = time.perf_counter()
         self.t_s = t_s
         due = self._schedule.due(t_s)
-        status_sig = self._status_now()
-        if status_sig != self._status_signature:
-            self._status_signature = status_sig
-            if "status" not in due:
-                due.append("status")
-        faults_sig = self._faults_now(t_s)
-        if faults_sig != self._faults_signature:
-            self._faults_signature = faults_sig
-            if "faults" not in due:
-                due.append("faults")
+        if t_s + 1e-9 >= self._next_change_check_s:
+            self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
+            status_sig = self._status_now()
+            if status_sig != self._status_signature:
+                self._status_signature = status_sig
+                if "status" not in due:
+                    due.append("status")
+            faults_sig = self._faults_now(t_s)
+            if faults_sig != self._faults_signature:
+                self._faults_signature = faults_sig
+                if "faults" not in due:
+                    due.append("faults")
         for key in due:
             self._publish(key, t_s, truth)
         self.stats.busy_s += time.perf_counter() - start

@@ -8,7 +8,8 @@ NaN/Inf become None (JSON null) only in fields whose schema allows null.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
+from math import isfinite
 
 from fcsitl.control.types import AppliedWrench, ControllerInternals, TrajectorySetpoint
 from fcsitl.vehicle.failsafe import FailsafeState
@@ -38,17 +39,20 @@ FAULT_PREFIX = "fault_"
 
 def opt(value: float) -> float | None:
     """value, or None when it is NaN or infinite."""
-    return value if math.isfinite(value) else None
+    return value if isfinite(value) else None
 
 
-def opt3(values: Iterable[float]) -> OptVec3:
+def opt3(values: tuple[float, float, float]) -> OptVec3:
     a, b, c = values
+    if isfinite(a + b + c):  # the sum is finite only when every term is
+        return (a, b, c)
     return (opt(a), opt(b), opt(c))
 
 
-def _error3(estimate: Iterable[float], setpoint: OptVec3) -> OptVec3:
-    a, b, c = (None if s is None else e - s for e, s in zip(estimate, setpoint))
-    return (a, b, c)
+def _error3(estimate: tuple[float, float, float], setpoint: OptVec3) -> OptVec3:
+    (e1, e2, e3), (s1, s2, s3) = estimate, setpoint
+    return (None if s1 is None else e1 - s1, None if s2 is None else e2 - s2,
+            None if s3 is None else e3 - s3)
 
 
 def _wrap_pi(angle_rad: float) -> float:
@@ -56,8 +60,8 @@ def _wrap_pi(angle_rad: float) -> float:
 
 
 def _channels(values: Mapping[str, float], names: tuple[str, str, str]) -> OptVec3:
-    a, b, c = (opt(values[n]) if n in values else None for n in names)
-    return (a, b, c)
+    a, b, c = (values.get(n, math.nan) for n in names)
+    return opt3((a, b, c))
 
 
 def state_payload(vehicle: str, s: VehicleSnapshot) -> StatePayload:
@@ -105,8 +109,9 @@ def control_payload(vehicle: str, controller: str, s: VehicleSnapshot,
     pos_sp = opt3(setpoint.position_ned_m) if setpoint is not None else _NONE3
     vel_sp = opt3(setpoint.velocity_ned_m_s) if setpoint is not None else _NONE3
     att_sp = _channels(extra, _ATTITUDE_CMD)
-    euler = euler_zyx_rad(s.quaternion_wxyz)
-    ra, rb, rc = (None if sp is None else _wrap_pi(e - sp) for e, sp in zip(euler, att_sp))
+    (e1, e2, e3), (a1, a2, a3) = euler_zyx_rad(s.quaternion_wxyz), att_sp
+    attitude_error = (None if a1 is None else _wrap_pi(e1 - a1), None if a2 is None else _wrap_pi(e2 - a2),
+                      None if a3 is None else _wrap_pi(e3 - a3))
     return ControlPayload(
         vehicle=vehicle,
         t_s=s.t_s,
@@ -117,7 +122,7 @@ def control_payload(vehicle: str, controller: str, s: VehicleSnapshot,
         position_error_ned_m=_error3(s.position_ned_m, pos_sp),
         velocity_error_ned_m_s=_error3(s.velocity_ned_m_s, vel_sp),
         attitude_setpoint_rpy_rad=att_sp,
-        attitude_error_rpy_rad=(ra, rb, rc),
+        attitude_error_rpy_rad=attitude_error,
         thrust_setpoint_N=opt(extra["thrust_cmd_N"]) if "thrust_cmd_N" in extra else None,
         thrust_N=applied.thrust_N,
         torque_frd_Nm=applied.torque_frd_Nm,

@@ -17,9 +17,12 @@ class RateSchedule:
     def __init__(self, rates_hz: dict[str, float]) -> None:
         self._period_s = {k: 1.0 / r for k, r in rates_hz.items() if r > 0.0}
         self._next_s = {k: -math.inf for k in self._period_s}
+        self.earliest_s = -math.inf  # no key is due before this sim time (s)
 
     def due(self, t_s: float) -> list[str]:
         """The keys due at `t_s`, advancing their grids."""
+        if t_s + 1e-9 < self.earliest_s:
+            return []
         due = []
         for key, next_s in self._next_s.items():
             if t_s + 1e-9 < next_s:
@@ -28,4 +31,5 @@ class RateSchedule:
             following = next_s + period
             self._next_s[key] = following if following > t_s else t_s + period
             due.append(key)
+        self.earliest_s = min(self._next_s.values(), default=math.inf)
         return due

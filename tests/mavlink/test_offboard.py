@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import pymap3d
 import pytest
 from mavlink_harness import HOME, make_snapshot, wait_until
 from pymavlink import mavutil
@@ -12,6 +11,7 @@ from pymavlink.dialects.v20 import common as v2
 
 from fcsitl.mavlink.offboard import decode_attitude_target, decode_global_int, decode_local_ned
 from fcsitl.vehicle.interface import OffboardAttitudeTarget, OffboardPositionTarget
+from sim.geodesy import geodetic_to_ned
 
 M = mavutil.mavlink
 NAN = math.nan
@@ -63,7 +63,7 @@ def test_global_int_is_converted_around_home():
         0, 0, 0, 0, 0, 0, 1.0, 0,
     )
     t = decode_global_int(msg, make_snapshot())
-    n, e, d = pymap3d.geodetic2ned(lat, lon, HOME.altitude_amsl_m + 15.0, HOME.latitude_deg, HOME.longitude_deg, HOME.altitude_amsl_m)
+    n, e, d = geodetic_to_ned(lat, lon, HOME.altitude_amsl_m + 15.0, HOME.latitude_deg, HOME.longitude_deg, HOME.altitude_amsl_m)
     assert _nan_equal(t.position_ned_m, (n, e, d), tol=1e-3)
     assert 20.0 < n < 40.0 and 20.0 < e < 40.0 and d == pytest.approx(-15.0, abs=0.01)
     amsl = v2.MAVLink_set_position_target_global_int_message(

@@ -16,11 +16,11 @@ import threading
 import time
 from pathlib import Path
 
-import pymap3d
 import pytest
 
 from zenoh_support import Probe, check_payload, zenoh_endpoint
 from service.harness import REPO, Client, free_udp_port
+from sim.geodesy import geodetic_to_ned
 
 pytestmark = pytest.mark.slow
 PID_RE = re.compile(r"^fleet instance=(\d+) sysid=(\d+) pid=(\d+)")
@@ -76,8 +76,8 @@ class Fleet:
 
 def _east_m(a: dict, b: dict) -> float:
     """East offset (m) of state `b` from state `a` (geodetic positions)."""
-    _, east, _ = pymap3d.geodetic2ned(b["latitude_deg"], b["longitude_deg"], b["altitude_amsl_m"],
-                                      a["latitude_deg"], a["longitude_deg"], a["altitude_amsl_m"])
+    _, east, _ = geodetic_to_ned(b["latitude_deg"], b["longitude_deg"], b["altitude_amsl_m"],
+                                 a["latitude_deg"], a["longitude_deg"], a["altitude_amsl_m"])
     return east
 
 
