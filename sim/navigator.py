@@ -57,8 +57,9 @@ def _perturb(q: Quat, dx: float, dy: float, dz: float) -> Quat:
         w * by - x * bz + y * bw + z * bx,
         w * bz + x * by - y * bx + z * bw,
     )
-    n = math.sqrt(sum(v * v for v in r))
-    return tuple(v / n for v in r)  # type: ignore[return-value]
+    rw, rx, ry, rz = r
+    n = math.sqrt(rw * rw + rx * rx + ry * ry + rz * rz)
+    return (rw / n, rx / n, ry / n, rz / n)
 
 
 class NoisyTruthNavigator:
@@ -75,6 +76,8 @@ class NoisyTruthNavigator:
         self._pool_index = 0
         self._state = [0.0] * 9
         self._t_prev: float | None = None
+        self._gm_dt = math.nan
+        self._gm_ab = (0.0, 0.0)
 
     def estimate(self, truth: TruthState) -> NavigationEstimate:
         """The estimate for one truth sample."""
@@ -96,12 +99,13 @@ class NoisyTruthNavigator:
         if tau > 0.0:  # Gauss-Markov on position, velocity and attitude (first 9 components)
             dt = truth.t_s - self._t_prev if self._t_prev is not None else tau
             self._t_prev = truth.t_s
-            a = math.exp(-max(dt, 0.0) / tau)
-            b = math.sqrt(1.0 - a * a)
+            if dt != self._gm_dt:  # the factors of the last interval, kept while dt repeats
+                a = math.exp(-max(dt, 0.0) / tau)
+                self._gm_dt, self._gm_ab = dt, (a, math.sqrt(1.0 - a * a))
+            a, b = self._gm_ab
             state = self._state
-            for k in range(9):
-                state[k] = a * state[k] + b * n[k]
-            n = state[:9] + n[9:]
+            state = self._state = [a * x + b * w for x, w in zip(state, n)]
+            n = state + n[9:]
         p, v, w = truth.position_ned_m, truth.velocity_ned_m_s, truth.angular_velocity_frd_rad_s
         return NavigationEstimate(
             truth.t_s,

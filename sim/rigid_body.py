@@ -158,24 +158,21 @@ def make_rk4_step(params: RigidBodyParams, ops: SimpleNamespace, dt_s: float) ->
     (N vehicles, (N,) arrays; plain closures).
     """
     h = float(dt_s)
-    stages = [make_derivative(params, c) for c in (0.0, 0.5 * h, h)]
-    if ops.fold_constants:
-        stages = [specialise(f) for f in stages]
-    f0, f_half, f_full = stages
+    f0, f_half, f_full = (make_derivative(params, c) for c in (0.0, 0.5 * h, h))
     sqrt = ops.sqrt
     h6 = h / 6.0
     hhh = h * h6
 
     def step(s, u):
         pn, pe, pd, vn, ve, vd, qw, qx, qy, qz, p, q, r = s
-        y = (vn, ve, vd, qw, qx, qy, qz, p, q, r)
-        k1 = f0(y, _ZERO10, u)
-        k2 = f_half(y, k1, u)
-        k3 = f_half(y, k2, u)
-        d1, d2, d3, d4, d5, d6, d7, d8, d9, d10 = f_full(y, k3, u)
-        a1, a2, a3, a4, a5, a6, a7, a8, a9, a10 = k1
-        b1, b2, b3, b4, b5, b6, b7, b8, b9, b10 = k2
-        c1, c2, c3, c4, c5, c6, c7, c8, c9, c10 = k3
+        a1, a2, a3, a4, a5, a6, a7, a8, a9, a10 = f0(
+            (vn, ve, vd, qw, qx, qy, qz, p, q, r), _ZERO10, u)
+        b1, b2, b3, b4, b5, b6, b7, b8, b9, b10 = f_half(
+            (vn, ve, vd, qw, qx, qy, qz, p, q, r), (a1, a2, a3, a4, a5, a6, a7, a8, a9, a10), u)
+        c1, c2, c3, c4, c5, c6, c7, c8, c9, c10 = f_half(
+            (vn, ve, vd, qw, qx, qy, qz, p, q, r), (b1, b2, b3, b4, b5, b6, b7, b8, b9, b10), u)
+        d1, d2, d3, d4, d5, d6, d7, d8, d9, d10 = f_full(
+            (vn, ve, vd, qw, qx, qy, qz, p, q, r), (c1, c2, c3, c4, c5, c6, c7, c8, c9, c10), u)
         pn = pn + h * vn + hhh * (a1 + b1 + c1)
         pe = pe + h * ve + hhh * (a2 + b2 + c2)
         pd = pd + h * vd + hhh * (a3 + b3 + c3)
@@ -192,4 +189,6 @@ def make_rk4_step(params: RigidBodyParams, ops: SimpleNamespace, dt_s: float) ->
         norm = 1.0 / sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
         return (pn, pe, pd, vn, ve, vd, qw * norm, qx * norm, qy * norm, qz * norm, p, q, r)
 
+    if ops.fold_constants:
+        return specialise(step)  # one straight-line function: the four stages inlined
     return step

@@ -201,12 +201,13 @@ class SensorSuite:
         t = truth.t_s
         faults = self.plant.faults
         check_faults = len(faults) > 0
-        return SensorReadings(*(
-            sample(truth)
-            if clock.due(t) and not (check_faults and any(faults.is_failed(u, 1, t) for u in units))
-            else None
-            for clock, units, sample in self._sensors
-        ))
+        samples = []
+        for clock, units, sample in self._sensors:
+            if clock.due(t) and not (check_faults and any(faults.is_failed(u, 1, t) for u in units)):
+                samples.append(sample(truth))
+            else:
+                samples.append(None)
+        return SensorReadings(*samples)
 
     def _sample_imu(self, truth: TruthState) -> ImuSample:
         c = self.config.imu

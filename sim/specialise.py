@@ -7,7 +7,12 @@ with every float-valued (or None) free variable replaced by its literal value, l
 tables of numbers unrolled (their loop variables become literals too), and then simplifies
 `x*0 -> 0`, `x*1 -> x`, `x+0 -> x`, `x-0 -> x`, `0-x -> -x`, `if None is not None:` -> (gone),
 then drops the statements
-left without effect (`x = x`, and unpacking into names never read). The result computes the same
+left without effect (`x = x`, and unpacking into names never read). Calls of other closures
+(free variables bound to Python functions) in statements `target = g(args)` are inlined:
+g is folded the same way, its locals renamed, its parameters replaced by the argument
+expressions and its final `return` assigned to the target, element by element where both are
+tuples, so a chain of stages (an RK4 step) becomes one straight-line function with no calls
+and no intermediate tuples. The result computes the same
 numbers for finite inputs (the fold drops NaN/inf propagation through zero terms) at a
 fraction of the cost. Non-float free variables (functions, arrays) are left as names.
 """
@@ -137,14 +142,50 @@ def _loaded_names(tree: ast.AST) -> set[str]:
     return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
 
 
+class _Substitute(ast.NodeTransformer):
+    """Loads of aliased names become loads of what they alias."""
+
+    def __init__(self, alias: dict[str, str]) -> None:
+        self.alias = alias
+
+    def visit_Name(self, node: ast.Name) -> ast.AST:
+        if isinstance(node.ctx, ast.Load) and node.id in self.alias:
+            return ast.copy_location(ast.Name(self.alias[node.id], ast.Load()), node)
+        return node
+
+
+def _propagate_copies(function: ast.FunctionDef) -> None:
+    """In straight-line code, drop copies `a = b` and read b where a was read; a copy is
+    written back just before b is reassigned."""
+    if not all(isinstance(stmt, ast.Assign | ast.Return) for stmt in function.body):
+        return
+    alias: dict[str, str] = {}
+    body: list[ast.stmt] = []
+    for stmt in function.body:
+        stmt = _Substitute(alias).visit(stmt)
+        stored = {n.id for n in ast.walk(stmt) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+        for a, b in list(alias.items()):
+            if b in stored:
+                body.append(ast.Assign([ast.Name(a, ast.Store())], ast.Name(b, ast.Load())))
+            if a in stored or b in stored:
+                del alias[a]
+        if (isinstance(stmt, ast.Assign) and len(stmt.targets) == 1
+                and isinstance(stmt.targets[0], ast.Name) and isinstance(stmt.value, ast.Name)):
+            if stmt.targets[0].id != stmt.value.id:
+                alias[stmt.targets[0].id] = stmt.value.id
+            continue
+        body.append(stmt)
+    function.body = body
+
+
 def _drop_dead_stores(function: ast.FunctionDef) -> None:
-    """Remove `x = x` and `a, b, c = name` whose targets are never read (no side effects)."""
+    """Remove `x = x`, copies `x = y` and `a, b, c = name` whose targets are never read."""
     used = _loaded_names(function)
     kept = []
     for stmt in function.body:
         if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1 and isinstance(stmt.value, ast.Name):
             target = stmt.targets[0]
-            if isinstance(target, ast.Name) and target.id == stmt.value.id:
+            if isinstance(target, ast.Name) and (target.id == stmt.value.id or target.id not in used):
                 continue
             if isinstance(target, ast.Tuple) and all(
                 isinstance(e, ast.Name) and e.id not in used for e in target.elts
@@ -154,8 +195,8 @@ def _drop_dead_stores(function: ast.FunctionDef) -> None:
     function.body = kept
 
 
-def specialise(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Return a re-compiled copy of the closure `fn` with its float constants folded in."""
+def _fold_closure(fn: Callable[..., Any]) -> tuple[ast.FunctionDef, dict[str, Any]]:
+    """The folded FunctionDef of closure `fn` and the non-constant names it needs."""
     code = fn.__code__
     cells = dict(zip(code.co_freevars, fn.__closure__ or ()))
     constants: dict[str, float | None] = {
@@ -167,11 +208,94 @@ def specialise(fn: Callable[..., Any]) -> Callable[..., Any]:
     others = {name: c.cell_contents for name, c in cells.items() if name not in constants}
     tree = ast.parse(textwrap.dedent(inspect.getsource(fn)))
     tree = _Fold(constants, tables).visit(tree)
-    _drop_dead_stores(tree.body[0])
-    tree = ast.fix_missing_locations(tree)
+    function = tree.body[0]
+    assert isinstance(function, ast.FunctionDef)
+    return function, others
+
+
+class _Rename(ast.NodeTransformer):
+    """Rename the callee's locals (suffix) and replace its parameters by argument expressions."""
+
+    def __init__(self, local_names: set[str], suffix: str, arguments: dict[str, ast.expr]) -> None:
+        self.local_names = local_names
+        self.suffix = suffix
+        self.arguments = arguments
+
+    def visit_Name(self, node: ast.Name) -> ast.AST:
+        if node.id in self.arguments:
+            if not isinstance(node.ctx, ast.Load):
+                raise ValueError(f"cannot inline: parameter {node.id} is assigned")
+            return copy.deepcopy(self.arguments[node.id])
+        if node.id in self.local_names:
+            return ast.copy_location(ast.Name(node.id + self.suffix, node.ctx), node)
+        return node
+
+
+def _split_tuple_assign(target: ast.expr, value: ast.expr) -> list[ast.stmt] | None:
+    """`a, b = (x, y)` as `a = x; b = y` when no target is read by a later element."""
+    if not (isinstance(target, ast.Tuple) and isinstance(value, ast.Tuple)
+            and len(target.elts) == len(value.elts)
+            and all(isinstance(e, ast.Name) for e in target.elts)):
+        return None
+    for i, element in enumerate(target.elts):
+        later = _loaded_names(ast.Tuple(value.elts[i + 1:], ast.Load()))
+        if element.id in later:
+            return None
+    return [ast.Assign([t], v) for t, v in zip(target.elts, value.elts)]
+
+
+def _assign(target: ast.expr, value: ast.expr) -> list[ast.stmt]:
+    return _split_tuple_assign(target, value) or [ast.Assign([target], value)]
+
+
+def _inline_calls(function: ast.FunctionDef, callees: dict[str, Callable[..., Any]],
+                  namespace: dict[str, Any]) -> None:
+    """Replace `target = g(args)` (g in callees) by g's folded, renamed body."""
+    body: list[ast.stmt] = []
+    for stmt in function.body:
+        call = stmt.value if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1 else None
+        if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name)
+                and call.func.id in callees and not call.keywords):
+            body.append(stmt)
+            continue
+        callee, others = _fold_closure(callees[call.func.id])
+        for name, value in others.items():
+            if namespace.get(name, value) is not value:
+                raise ValueError(f"cannot inline {call.func.id}: name {name} means two things")
+            namespace[name] = value
+        params = [a.arg for a in callee.args.args]
+        if len(params) != len(call.args) or callee.args.vararg or callee.args.kwarg:
+            raise ValueError(f"cannot inline {call.func.id}: positional arguments only")
+        *inner, last = callee.body
+        if not isinstance(last, ast.Return) or last.value is None or any(
+            isinstance(n, ast.Return) for stmt_ in inner for n in ast.walk(stmt_)
+        ):
+            raise ValueError(f"cannot inline {call.func.id}: one final return needed")
+        stored = {n.id for n in ast.walk(callee) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+        rename = _Rename(stored - set(params), f"__{len(body)}", dict(zip(params, call.args)))
+        for inner_stmt in inner:
+            inner_stmt = rename.visit(inner_stmt)
+            if isinstance(inner_stmt, ast.Assign) and len(inner_stmt.targets) == 1:
+                body.extend(_assign(inner_stmt.targets[0], inner_stmt.value))
+            else:
+                body.append(inner_stmt)
+        body.extend(_assign(stmt.targets[0], rename.visit(last.value)))
+    function.body = body
+
+
+def specialise(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Return a re-compiled copy of the closure `fn` with its float constants folded in and
+    its calls of other closures inlined (module docstring)."""
+    function, others = _fold_closure(fn)
+    callees = {name: f for name, f in others.items() if inspect.isfunction(f) and f.__closure__}
     namespace: dict[str, Any] = dict(fn.__globals__)
-    namespace.update(others)
-    exec(compile(tree, filename=f"<specialised {code.co_name}>", mode="exec"), namespace)
-    folded = namespace[code.co_name]
+    namespace.update({k: v for k, v in others.items() if k not in callees})
+    _inline_calls(function, callees, namespace)
+    if callees:
+        _propagate_copies(function)
+    _drop_dead_stores(function)
+    tree = ast.fix_missing_locations(ast.Module([function], type_ignores=[]))
+    exec(compile(tree, filename=f"<specialised {fn.__code__.co_name}>", mode="exec"), namespace)
+    folded = namespace[fn.__code__.co_name]
     folded.__doc__ = fn.__doc__
     return folded

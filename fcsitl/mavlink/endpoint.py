@@ -165,7 +165,7 @@ class MavlinkEndpoint:
     def on_tick(self, sim_time_s: float) -> None:
         """Emit the streams due at `sim_time_s` (cheap when none is due)."""
         self._sim_time_s = sim_time_s
-        self._missions.on_tick()
+        self._missions.on_tick(sim_time_s)
         wall = None
         snapshot = None
         cache: dict[int, list] = {}
@@ -246,7 +246,7 @@ class MavlinkEndpoint:
             float(p.get("BAT_LOW_THR", 0.15)),
             float(p.get("BAT_CRIT_THR", 0.07)),
             float(p.get("BAT_EMERGEN_THR", 0.05)),
-            self.named_values(),
+            self.named_values,
         )
 
     async def _wall_timer(self) -> None:

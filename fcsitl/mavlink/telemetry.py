@@ -38,7 +38,8 @@ class TelemetryContext:
     battery_low: float = 0.15
     battery_critical: float = 0.07
     battery_emergency: float = 0.05
-    named_values: tuple[tuple[str, float], ...] = ()  # extra NAMED_VALUE_FLOAT pairs (faults)
+    # Extra NAMED_VALUE_FLOAT pairs (faults, real-time figures), asked for only when encoded.
+    named_values: Callable[[], tuple[tuple[str, float], ...]] = tuple
 
 
 def clamp_int(value: float, low: int, high: int, unknown: int) -> int:
@@ -262,7 +263,7 @@ def _named_values(s: VehicleSnapshot) -> list[tuple[str, float]]:
 
 def encode_named_value_float(s: VehicleSnapshot, ctx: TelemetryContext) -> list:
     ms = _boot_ms(s)
-    pairs = _named_values(s) + [(name[:10], value) for name, value in ctx.named_values]
+    pairs = _named_values(s) + [(name[:10], value) for name, value in ctx.named_values()]
     return [M.MAVLink_named_value_float_message(ms, name.encode(), value) for name, value in pairs]
 
 

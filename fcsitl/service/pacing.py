@@ -3,7 +3,8 @@
 `Pacer(speedup)` maps sim time t_s to the wall deadline wall0 + t_s / speedup. speedup 0 means
 lockstep (as fast as the CPU allows): no waiting, only a cooperative yield so the endpoints'
 tasks run, once per `LOCKSTEP_YIELD_S` of wall time (a yield costs more than a tick's
-bookkeeping; input waits at most that long before the loop reads it). Lateness = wall time at which a tick actually started minus its deadline; a tick
+bookkeeping; input waits at most that long, 1 ms, before the loop reads it).
+Lateness = wall time at which a tick actually started minus its deadline; a tick
 later than `miss_threshold_s` counts as a deadline miss. Statistics are kept in a fixed-size
 ring so memory stays bounded on long runs.
 """
@@ -32,7 +33,7 @@ class Pacer:
     """Waits until each tick's wall deadline (speedup > 0) or just yields (speedup 0)."""
 
     _SPIN_S = 0.0004  # final stretch done by a short busy wait: the event loop wakes late
-    LOCKSTEP_YIELD_S = 0.0005  # lockstep: wall time between two yields to the event loop
+    LOCKSTEP_YIELD_S = 0.001  # lockstep: wall time between two yields to the event loop
 
     def __init__(
         self,
@@ -64,11 +65,14 @@ class Pacer:
             self._wall0, self._sim0 = self._clock(), sim_t_s
         return self._wall0 + (sim_t_s - self._sim0) / self.speedup
 
+    def must_wait(self) -> bool:
+        """False while a lockstep loop may skip `wait_for` (no yield due yet)."""
+        return not self.lockstep or self._clock() >= self._next_yield_s
+
     async def wait_for(self, sim_t_s: float) -> None:
         """Return when the tick for `sim_t_s` is due; record its lateness."""
         if self.lockstep:
-            now = self._clock()
-            if now >= self._next_yield_s:
+            if self.must_wait():
                 await asyncio.sleep(0)
                 self._next_yield_s = self._clock() + self.LOCKSTEP_YIELD_S
             return

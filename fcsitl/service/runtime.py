@@ -284,7 +284,7 @@ class VehicleRuntime:
         if key != self._inputs_key:  # rebuilt only when a sensor reading or the link changed
             self._inputs_key = key
             self._inputs = VehicleInputs(
-                health=dataclasses.replace(self.monitor.health(t), motors=not actuator_failed),
+                health=self.monitor.health(t)._replace(motors=not actuator_failed),
                 gps=self.monitor.gps_fix(t),
                 battery=self.monitor.battery(t),
                 last_gcs_heartbeat_t_s=self._last_hb_sim,
@@ -313,8 +313,10 @@ class VehicleRuntime:
             if on_ready is not None:
                 on_ready(self.ready_line())
             end_tick = math.inf if duration_s is None else round(duration_s / self.tick_dt_s)
+            pacer = self.pacer
             while not stop.is_set() and self.ticks < end_tick:
-                await self.pacer.wait_for(self.sim_time_s)
+                if pacer.must_wait():
+                    await pacer.wait_for(self.sim_time_s)
                 self.tick()
         finally:
             await self.close()

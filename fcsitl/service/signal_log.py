@@ -27,6 +27,8 @@ FIXED_COLUMNS = (
 CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 COLUMNS = FIXED_COLUMNS + tuple(f"D_{c}" for c in CHANNELS) + tuple(f"s_{c}" for c in CHANNELS)
 ROW_FORMAT = ",".join(["%.6g"] * len(COLUMNS)) + "\n"
+NAN = float("nan")
+NAN4 = (NAN, NAN, NAN, NAN)
 
 
 class SignalLog:
@@ -61,16 +63,15 @@ class SignalLog:
         self._count += 1
         if (self._count - 1) % self._decimation:
             return
-        motors = command.normalised if isinstance(command, MotorCommand) else (float("nan"),) * 4
+        motors = command.normalised if isinstance(command, MotorCommand) else NAN4
         d, s = internals.disturbance_estimate, internals.sliding
-        values = (
+        self._file.write(ROW_FORMAT % (
             truth.t_s, *truth.position_ned_m, *truth.quaternion_wxyz,
             *estimate_position_ned_m, *setpoint_position_ned_m,
             applied.thrust_N, *applied.torque_frd_Nm, *motors,
-            *(d.get(c, float("nan")) for c in CHANNELS),
-            *(s.get(c, float("nan")) for c in CHANNELS),
-        )
-        self._file.write(ROW_FORMAT % values)
+            *[d.get(c, NAN) for c in CHANNELS],
+            *[s.get(c, NAN) for c in CHANNELS],
+        ))
         now = self._clock()
         if now - self._last_flush >= self._flush_period_s:
             self._file.flush()

@@ -113,8 +113,7 @@ class OffboardAttitudeTarget:
 OffboardTarget = OffboardPositionTarget | OffboardAttitudeTarget
 
 
-@dataclass(frozen=True, slots=True)
-class SensorHealth:
+class SensorHealth(NamedTuple):
     """Per-sensor present/enabled/healthy flags for SYS_STATUS (truthful: from the plant sensors)."""
 
     gyro: bool = True

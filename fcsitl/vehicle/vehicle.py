@@ -598,16 +598,8 @@ class Vehicle:
         prearm_ok = not self._commander.terminated and (
             prearm_failure(self._arming_context(), self._params) is None
         )
-        health = SensorHealth(
-            gyro=health.gyro,
-            accel=health.accel,
-            mag=health.mag,
-            baro=health.baro,
-            gps=health.gps,
-            battery=health.battery,
-            motors=health.motors,
-            prearm_ok=prearm_ok,
-        )
+        if health.prearm_ok != prearm_ok:
+            health = health._replace(prearm_ok=prearm_ok)
         command = self._last_command
         outputs = command.normalised if isinstance(command, MotorCommand) else ()
         self._snapshot = VehicleSnapshot(

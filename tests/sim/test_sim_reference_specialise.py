@@ -68,3 +68,42 @@ def test_specialised_derivative_matches_the_plain_closure():
         k = tuple(rng.normal(size=10))
         u = tuple(rng.normal(size=11))
         assert folded(y, k, u) == pytest.approx(plain(y, k, u), rel=1e-15, abs=1e-15)
+
+
+def test_the_rk4_step_is_one_function_with_its_stages_inlined_and_the_same_numbers():
+    from sim.ops import ARRAY_OPS, FLOAT_OPS
+    from sim.rigid_body import make_rk4_step
+
+    params = RigidBodyParams(1.2, 9.81, (0.02, 0.03, 0.05, 0.001, 0.0, 0.0), drag_linear_N_s_m=(0.1, 0.0, 0.3))
+    fused = make_rk4_step(params, FLOAT_OPS, 0.001)
+    plain = make_rk4_step(params, ARRAY_OPS, 0.001)  # the closures as written, on arrays
+    assert not {"f0", "f_half", "f_full"} & set(fused.__code__.co_names)  # no stage is called
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        s = tuple(rng.normal(size=13))
+        u = tuple(rng.normal(size=11))
+        expected = plain(tuple(np.array([v]) for v in s), tuple(np.array([v]) for v in u))
+        assert fused(s, u) == pytest.approx([float(v[0]) for v in expected], rel=1e-12, abs=1e-15)
+
+
+def test_inlining_keeps_values_read_after_the_source_of_a_copy_is_reassigned():
+    def make():
+        scale = 2.0
+
+        def inner(a, b):
+            x = a
+            y = b * scale
+            return (x, y)
+
+        def outer(v, w):
+            p, q = inner(v, w)
+            v = v + 1.0  # p was a copy of the old v
+            return p + q + v
+
+        return outer
+
+    outer = make()
+    folded = specialise(outer)
+    assert "inner" not in folded.__code__.co_names
+    for v, w in ((1.0, 2.0), (-3.5, 0.25)):
+        assert folded(v, w) == outer(v, w)

@@ -1,0 +1,63 @@
+"""BackgroundSender: puts leave the caller's thread, in order, bounded, and failures are counted."""
+
+from __future__ import annotations
+
+import threading
+
+import zenoh
+
+from fcsitl.zenoh.sender import BackgroundSender
+
+
+class RecordingPublisher:
+    """Stands in for a zenoh.Publisher; `gate` holds the sender thread inside put()."""
+
+    def __init__(self, fail_on: bytes | None = None) -> None:
+        self.received: list[bytes] = []
+        self.threads: set[str] = set()
+        self.gate = threading.Event()
+        self.entered = threading.Event()
+        self.fail_on = fail_on
+
+    def put(self, data: bytes) -> None:
+        self.threads.add(threading.current_thread().name)
+        self.entered.set()
+        self.gate.wait(5.0)
+        if data == self.fail_on:
+            raise zenoh.ZError("refused")
+        self.received.append(data)
+
+
+def test_puts_run_in_order_on_the_sender_thread_and_close_drains_the_queue():
+    publisher = RecordingPublisher()
+    publisher.gate.set()
+    sender = BackgroundSender()
+    for i in range(100):
+        sender.submit(publisher, str(i).encode())  # type: ignore[arg-type]
+    sender.close()
+    assert publisher.received == [str(i).encode() for i in range(100)]
+    assert publisher.threads == {"zenoh-sender"}
+    assert sender.dropped == 0 and sender.failed == 0
+
+
+def test_a_full_queue_drops_and_counts_new_samples_without_blocking():
+    publisher = RecordingPublisher()
+    sender = BackgroundSender(capacity=3)
+    sender.submit(publisher, b"first")  # type: ignore[arg-type]
+    assert publisher.entered.wait(5.0)  # the thread now holds "first" inside put()
+    for i in range(10):
+        sender.submit(publisher, f"s{i}".encode())  # type: ignore[arg-type]
+    assert sender.dropped == 7
+    publisher.gate.set()
+    sender.close()
+    assert publisher.received == [b"first", b"s0", b"s1", b"s2"]
+
+
+def test_a_failing_put_is_counted_and_the_next_one_still_goes_out():
+    publisher = RecordingPublisher(fail_on=b"bad")
+    publisher.gate.set()
+    sender = BackgroundSender()
+    for data in (b"a", b"bad", b"b"):
+        sender.submit(publisher, data)  # type: ignore[arg-type]
+    sender.close()
+    assert publisher.received == [b"a", b"b"] and sender.failed == 1
