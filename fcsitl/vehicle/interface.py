@@ -11,7 +11,7 @@ Units: SI; geodetic latitude/longitude in degrees, altitudes in m AMSL unless na
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 from fcsitl.control.types import NAN, ControllerInternals, Quat, Vec3
@@ -196,8 +196,7 @@ class MissionItem:
     autocontinue: bool = True
 
 
-@dataclass(frozen=True, slots=True)
-class VehicleSnapshot:
+class VehicleSnapshot(NamedTuple):
     """Everything telemetry needs, at one instant of sim time (the estimate, not truth)."""
 
     t_s: float
@@ -218,7 +217,7 @@ class VehicleSnapshot:
     health: SensorHealth
     motor_outputs_normalised: tuple[float, ...]
     mission: MissionProgress = MissionProgress()
-    internals: ControllerInternals = field(default_factory=ControllerInternals)
+    internals: ControllerInternals = ControllerInternals()
 
 
 class VehicleApi(Protocol):

@@ -4,7 +4,8 @@ Modes (PX4 multicopter behaviour, simplified):
 - HOLD: brake smoothly to the stopping point and stay; or fly to a goto target (DO_REPOSITION)
   at the cruise speed and stay there.
 - TAKEOFF: climb vertically at MPC_TKO_SPEED to the takeoff height; `takeoff_complete` is then
-  set (the vehicle switches to HOLD, as PX4 does).
+  set (the vehicle switches to HOLD, as PX4 does) and HOLD continues the same reference at the
+  takeoff target.
 - LAND: brake, then descend at MPC_Z_VEL_MAX_DN above MPC_LAND_ALT1, blending down to
   MPC_LAND_SPEED below MPC_LAND_ALT2 (heights above home), until the land detector fires.
 - RETURN: climb to the return height (RTL_RETURN_ALT, lowered inside the RTL_CONE_ANG cone,
@@ -113,10 +114,19 @@ class Navigator:
         yaw_rad_: float = NAN,
     ) -> None:
         """Start `mode` from the current estimate. target_ned_m: HOLD goto target or TAKEOFF
-        target (m NED); yaw NaN keeps the current heading."""
+        target (m NED); yaw NaN keeps the current heading. HOLD right after a completed TAKEOFF
+        continues the takeoff reference (no step in position or velocity) toward the target."""
+        after_takeoff = (
+            mode == FlightMode.HOLD and self.mode == FlightMode.TAKEOFF and self.takeoff_complete
+        )
         self.mode = mode
         self.takeoff_complete = False
         self._leg_kind = LegKind.HOLD
+        if after_takeoff:
+            self._yaw_rad = _finite_or(yaw_rad_, self._yaw_rad)
+            if target_ned_m is not None:
+                self._ref.target_ned_m = target_ned_m
+            return
         self._yaw_rad = _finite_or(yaw_rad_, yaw_rad(estimate.quaternion_wxyz))
         self._ref = SmoothReference(estimate.position_ned_m, estimate.velocity_ned_m_s)
         stop = stopping_point(

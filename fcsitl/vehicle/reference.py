@@ -72,7 +72,7 @@ class SmoothReference:
         # vertical: 1-D with separate up (-z) and down (+z) limits
         ez = tz - pz
         z_speed_max = z_speed_down_max_m_s if ez > 0.0 else z_speed_up_max_m_s
-        toward_z = math.copysign(vz, ez)
+        toward_z = vz if ez >= 0.0 else -vz
         wz = math.copysign(
             _desired_speed(abs(ez), toward_z, z_speed_max, z_acc_max_m_s2, dt_s), ez
         )

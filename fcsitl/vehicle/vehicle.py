@@ -139,6 +139,9 @@ class Vehicle:
         self._fast_ticks = 0
         self._reference: TrajectorySetpoint | AttitudeCommand | None = None
         self._t_full_s: float | None = None
+        self._health_inputs: VehicleInputs | None = None  # _telemetry_health's cache
+        self._health_key: tuple = ()
+        self._health: SensorHealth | None = None
         self._params = params
         self._home = home
         self._model = model
@@ -585,6 +588,21 @@ class Vehicle:
             return LandedState.LANDING
         return LandedState.IN_AIR
 
+    def _telemetry_health(self, inputs: VehicleInputs | None) -> SensorHealth:
+        """The inputs' sensor health with prearm_ok from the pre-arm checks; re-evaluated when
+        the inputs, the estimate's validity, termination or the supervisory tick changed."""
+        key = (self._t_full_s, self._estimate_valid, self._commander.terminated)
+        if inputs is self._health_inputs and key == self._health_key and self._health is not None:
+            return self._health
+        health = inputs.health if inputs is not None else SensorHealth()
+        prearm_ok = not self._commander.terminated and (
+            prearm_failure(self._arming_context(), self._params) is None
+        )
+        if health.prearm_ok != prearm_ok:
+            health = health._replace(prearm_ok=prearm_ok)
+        self._health_inputs, self._health_key, self._health = inputs, key, health
+        return health
+
     def snapshot(self) -> VehicleSnapshot:
         """Telemetry view of the last tick (estimate based; cached until the next tick)."""
         if self._snapshot is not None:
@@ -594,12 +612,7 @@ class Vehicle:
         )
         geo = self._telemetry_geo.to_geodetic(est.position_ned_m)
         inputs = self._inputs
-        health = inputs.health if inputs is not None else SensorHealth()
-        prearm_ok = not self._commander.terminated and (
-            prearm_failure(self._arming_context(), self._params) is None
-        )
-        if health.prearm_ok != prearm_ok:
-            health = health._replace(prearm_ok=prearm_ok)
+        health = self._telemetry_health(inputs)
         command = self._last_command
         outputs = command.normalised if isinstance(command, MotorCommand) else ()
         self._snapshot = VehicleSnapshot(

@@ -9,7 +9,7 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import Future
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 os.environ.setdefault("MAVLINK20", "1")
@@ -62,7 +62,7 @@ def make_snapshot(**overrides: object) -> VehicleSnapshot:
             sliding={"x": 0.01, "roll": -0.5},
         ),
     )
-    return replace(base, **overrides)
+    return base._replace(**overrides)
 
 
 @dataclass

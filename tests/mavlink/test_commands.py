@@ -216,9 +216,8 @@ def test_get_home_position_command(harness):
 
 
 def test_request_message_gps_raw_while_gps_off_fails(harness):
-    from dataclasses import replace
-
-    harness.vehicle.snap = replace(harness.vehicle.snap, gps=None)
+    
+    harness.vehicle.snap = harness.vehicle.snap._replace(gps=None)
     c = harness.client()
     _long(c, M.MAV_CMD_REQUEST_MESSAGE, (M.MAVLINK_MSG_ID_GPS_RAW_INT, 0, 0, 0, 0, 0, 0))
     assert _ack(c, M.MAV_CMD_REQUEST_MESSAGE).result == MavResult.FAILED

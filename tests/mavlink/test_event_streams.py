@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
 
 from pymavlink.dialects.v20 import common as mavlink
 
@@ -18,14 +17,14 @@ def test_gate_sends_first_then_only_on_motion_or_keepalive():
     still = make_snapshot(position_ned_m=(0.0, 0.0, -5.0), velocity_ned_m_s=(0.0, 0.0, 0.0))
     assert gate.allow(LOCAL, still, 0.0)
     assert not gate.allow(LOCAL, still, 0.02)
-    assert not gate.allow(LOCAL, replace(still, position_ned_m=(0.09, 0.0, -5.0)), 0.04)
-    assert gate.allow(LOCAL, replace(still, position_ned_m=(0.0, -0.1, -5.0)), 0.06)
-    assert not gate.allow(LOCAL, replace(still, position_ned_m=(0.0, -0.1, -5.0)), 0.08)
-    assert gate.allow(LOCAL, replace(still, position_ned_m=(0.0, -0.1, -5.0),
+    assert not gate.allow(LOCAL, still._replace(position_ned_m=(0.09, 0.0, -5.0)), 0.04)
+    assert gate.allow(LOCAL, still._replace(position_ned_m=(0.0, -0.1, -5.0)), 0.06)
+    assert not gate.allow(LOCAL, still._replace(position_ned_m=(0.0, -0.1, -5.0)), 0.08)
+    assert gate.allow(LOCAL, still._replace(position_ned_m=(0.0, -0.1, -5.0),
                                      velocity_ned_m_s=(0.0, 0.0, 0.2)), 0.10)
-    assert not gate.allow(LOCAL, replace(still, position_ned_m=(0.0, -0.1, -5.0),
+    assert not gate.allow(LOCAL, still._replace(position_ned_m=(0.0, -0.1, -5.0),
                                          velocity_ned_m_s=(0.0, 0.0, 0.2)), 1.0)
-    assert gate.allow(LOCAL, replace(still, position_ned_m=(0.0, -0.1, -5.0),
+    assert gate.allow(LOCAL, still._replace(position_ned_m=(0.0, -0.1, -5.0),
                                      velocity_ned_m_s=(0.0, 0.0, 0.2)), 1.10)  # keepalive
     assert (gate.sent, gate.suppressed) == (4, 4)
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
 
 import pytest
 from pymavlink import mavutil
@@ -249,11 +248,11 @@ def test_clear_set_current_start_and_progress_messages(h):
     assert recv(conn, "COMMAND_ACK", command=M.MAV_CMD_MISSION_START).result == 0
     assert h.vehicle.calls[-2:][0][0] == "set_mode" and h.vehicle.calls[-1] == ("set_mission_current", 0)
 
-    h.vehicle.snap = replace(h.vehicle.snap, mission=MissionProgress(1, 3, 3, 0, 1))
+    h.vehicle.snap = h.vehicle.snap._replace(mission=MissionProgress(1, 3, 3, 0, 1))
     reached = recv(conn, "MISSION_ITEM_REACHED")
     current = recv(conn, "MISSION_CURRENT", seq=1)
     assert reached.seq == 0 and (current.total, current.mission_state) == (3, 3)
-    h.vehicle.snap = replace(h.vehicle.snap, mission=MissionProgress(2, 3, 5, 2, 3))
+    h.vehicle.snap = h.vehicle.snap._replace(mission=MissionProgress(2, 3, 5, 2, 3))
     assert recv(conn, "MISSION_ITEM_REACHED").seq == 2
     assert recv(conn, "MISSION_CURRENT", mission_state=5) is not None
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import socket
 import stat
 from collections.abc import Iterator
-from dataclasses import replace
 
 import pytest
 from mavlink_harness import Harness, loopback_links, recv, wait_until
@@ -93,7 +92,7 @@ def test_a_forged_frame_with_a_huge_timestamp_does_not_lock_out_the_genuine_clie
 
 
 def test_setup_signing_is_refused_while_armed(optional, tmp_path):
-    optional.vehicle.snap = replace(optional.vehicle.snap, armed=True)
+    optional.vehicle.snap = optional.vehicle.snap._replace(armed=True)
     c = optional.client()
     c.mav.setup_signing_send(1, 1, list(KEY), 0)
     text = recv(c, "STATUSTEXT", text="Signing setup refused: refused while armed")

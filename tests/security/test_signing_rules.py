@@ -23,7 +23,7 @@ from fcsitl.mavlink.signing_keys import (
     read_key_file,
 )
 
-from .signing_helpers import KEY, OTHER_KEY, M, command_long, heartbeat_v1, ping, signer
+from .signing_helpers import KEY, OTHER_KEY, M, heartbeat_v1, ping, signer
 
 NOW_UNIX_S = 1_700_000_000.0
 NOW = timestamp_from_unix(NOW_UNIX_S)

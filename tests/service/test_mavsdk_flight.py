@@ -69,8 +69,8 @@ async def fly(port: int) -> dict:
         assert await until(telemetry.armed, bool, 5, "armed")
         await action.takeoff()
         await until(telemetry.in_air, bool, 20, "in air")
-        pos = await until(telemetry.position, lambda p: abs(p.relative_altitude_m - 2.5) < 0.2, 30,
-                          "takeoff altitude")
+        await until(telemetry.position, lambda p: abs(p.relative_altitude_m - 2.5) < 0.2, 30,
+                    "takeoff altitude")
         await until(telemetry.flight_mode, lambda m: m == FlightMode.HOLD, 10, "Hold after takeoff")
         euler = await telemetry.attitude_euler()
         assert abs(euler.roll_deg) < 5 and abs(euler.pitch_deg) < 5
@@ -79,7 +79,7 @@ async def fly(port: int) -> dict:
 
         target_lat = home.latitude_deg + 8.0 / M_PER_DEG_LAT
         await action.goto_location(target_lat, home.longitude_deg, home.absolute_altitude_m + 5.0, 0.0)
-        pos = await until(
+        await until(
             telemetry.position,
             lambda p: abs((p.latitude_deg - target_lat) * M_PER_DEG_LAT) < 0.4
             and abs(p.relative_altitude_m - 5.0) < 0.4,
