@@ -6,7 +6,7 @@
    overhead = wall time inside TelemetryPublisher.on_tick / wall time of the whole loop
    (conservative: it includes building the vehicle snapshot, which the MAVLink streams would
    otherwise build). Target < 5 %.
-2. zenoh_msgs_per_s: a tight loop builds, validates, serialises and puts `state` payloads
+2. zenoh_msgs_per_s: a tight loop builds, serialises and puts `state` payloads
    (the publisher's own path) for --burst-s seconds. Rate = received / wall seconds.
 Both count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
 as a real client would: a subscriber in the same process would compete for the GIL.
@@ -31,7 +31,7 @@ from fcsitl.service.runtime import VehicleRuntime, run_paths
 from fcsitl.vehicle.interface import VehicleSnapshot
 from fcsitl.zenoh.config import ZenohConfig
 from fcsitl.zenoh.publisher import JSON
-from fcsitl.zenoh.samples import state_payload
+from fcsitl.zenoh.samples import encode, state_payload
 from fcsitl.zenoh.session import open_session
 from fcsitl.zenoh.telemetry import client_config
 
@@ -128,7 +128,7 @@ def burst(seconds: float, snapshot: VehicleSnapshot) -> dict:
     start = time.perf_counter()
     end = start + seconds
     while time.perf_counter() < end:
-        publisher.put(state_payload("v1", snapshot).model_dump_json().encode())
+        publisher.put(encode(state_payload("v1", snapshot)))
         sent += 1
     elapsed = time.perf_counter() - start
     received = subscriber.count()

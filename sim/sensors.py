@@ -143,12 +143,14 @@ class _Clock:
     def __init__(self, rate_hz: float) -> None:
         self.period_s = 1.0 / rate_hz
         self.k = 0
+        self._next_s = -1.0e-9  # k * period_s - 1 ns: due when t_s reaches it
 
     def due(self, t_s: float) -> bool:
-        if t_s + 1.0e-9 >= self.k * self.period_s:
-            self.k = math.floor((t_s + 1.0e-9) / self.period_s) + 1
-            return True
-        return False
+        if t_s < self._next_s:
+            return False
+        self.k = math.floor((t_s + 1.0e-9) / self.period_s) + 1
+        self._next_s = self.k * self.period_s - 1.0e-9
+        return True
 
 
 class SensorSuite:

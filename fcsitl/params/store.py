@@ -127,6 +127,13 @@ class ParamStore(Mapping[str, ParamValue]):
     def __len__(self) -> int:
         return len(self._names)
 
+    def get(self, name: str, default: ParamValue | None = None) -> ParamValue | None:
+        """The value of `name`, or `default` (one dict lookup: the control loop reads often)."""
+        return self._values.get(name, default)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._values
+
     # -- definitions and order -----------------------------------------------------------
     def add_definitions(self, definitions: Iterable[ParamDef], replace: bool = False) -> None:
         """Add definitions (e.g. generated from the airframe at start-up).

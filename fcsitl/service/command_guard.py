@@ -17,9 +17,9 @@ from sim.types import MotorCommand, PlantCommand, WrenchCommand
 def is_finite_command(command: PlantCommand) -> bool:
     """True when every value of a Motor/WrenchCommand is finite."""
     if isinstance(command, MotorCommand):
-        return all(math.isfinite(u) for u in command.normalised)
+        return math.isfinite(sum(command.normalised))  # a sum of finite values is finite
     if isinstance(command, WrenchCommand):
-        return math.isfinite(command.thrust_N) and all(math.isfinite(v) for v in command.torque_frd_Nm)
+        return math.isfinite(command.thrust_N + sum(command.torque_frd_Nm))
     return False
 
 

@@ -6,7 +6,8 @@ attitude-loop period) does, in this order:
     2. apply due flight-script actions (sim-time stamped, so results do not depend on speed)
     3. sensors -> SensorMonitor -> VehicleInputs; plant truth -> NoisyTruthNavigator -> estimate
     4. command = vehicle.update(t, estimate, inputs); plant.step_many(command, n)
-    5. vehicle events -> STATUSTEXT; endpoint.on_tick(t) emits the streams due; signal log row
+    5. vehicle events -> STATUSTEXT; endpoint.on_tick(t) emits the streams due; signal log row;
+       Zenoh telemetry due
 MAVLink input arrives between ticks (the endpoint's datagram callbacks call the VehicleApi) and
 takes effect at the next tick. HEARTBEAT runs on wall time inside the endpoint.
 """
@@ -296,13 +297,13 @@ class VehicleRuntime:
         for event in self.vehicle.drain_events():
             self.endpoint.statustext(int(event.severity), event.text)
         self.endpoint.on_tick(t)
-        if self.telemetry is not None:
-            self.telemetry.on_tick(t, truth)
         self.signals.write(
             truth, estimate.position_ned_m,
             sp.position_ned_m if (sp := self.vehicle.last_setpoint) is not None else NAN3,
             self.controller.applied(), command, self.controller.internals(),
         )
+        if self.telemetry is not None:
+            self.telemetry.on_tick(t, truth)
         self.ticks += 1
 
     async def run(self, stop: asyncio.Event, duration_s: float | None = None,

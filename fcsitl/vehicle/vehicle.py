@@ -66,6 +66,7 @@ from sim.types import MotorCommand, PlantCommand, WrenchCommand
 BLIND_DESCENT_HOVER_FRACTION = 0.95
 IDLE_MODES = frozenset({FlightMode.HOLD, FlightMode.LAND, FlightMode.RETURN})
 _UNKNOWN_BATTERY = BatteryState(NAN, NAN, NAN, NAN)
+PREARM_TELEMETRY_PERIOD_S = 0.1  # pre-arm status in telemetry: refreshed at 10 Hz of sim time
 
 
 @dataclass(frozen=True, slots=True)
@@ -326,10 +327,12 @@ class Vehicle:
         active = self._commander.armed and self.effective_mode() == FlightMode.MISSION
         return self._mission.progress(active)
 
-    def drain_events(self) -> list[StatusEvent]:
+    def drain_events(self) -> tuple[StatusEvent, ...]:
         """Pending (severity, text) events for STATUSTEXT, oldest first; clears the queue."""
+        if not self._events:
+            return ()
         events, self._events = self._events, []
-        return events
+        return tuple(events)
 
     def effective_mode(self) -> FlightMode:
         """The mode flown now (the failsafe's mode while one is active, else the user's)."""
@@ -589,9 +592,11 @@ class Vehicle:
         return LandedState.IN_AIR
 
     def _telemetry_health(self, inputs: VehicleInputs | None) -> SensorHealth:
-        """The inputs' sensor health with prearm_ok from the pre-arm checks; re-evaluated when
-        the inputs, the estimate's validity, termination or the supervisory tick changed."""
-        key = (self._t_full_s, self._estimate_valid, self._commander.terminated)
+        """The inputs' sensor health with prearm_ok from the pre-arm checks, re-evaluated when
+        the inputs, the estimate's validity or termination change and at least every
+        PREARM_TELEMETRY_PERIOD_S of sim time (arming itself always runs the checks afresh)."""
+        key = (math.floor(self._t_s / PREARM_TELEMETRY_PERIOD_S), self._estimate_valid,
+               self._commander.terminated)
         if inputs is self._health_inputs and key == self._health_key and self._health is not None:
             return self._health
         health = inputs.health if inputs is not None else SensorHealth()

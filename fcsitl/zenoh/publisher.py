@@ -2,10 +2,10 @@
 
 Called once per control tick (`on_tick`) from the control loop. Cost per tick when nothing is
 due: one comparison with the schedule's earliest due time, and every 20 ms of sim time two
-cheap change signatures; per published sample: build and
-validate the pydantic payload, serialise to JSON (pydantic's native encoder) and one Zenoh put
-with CongestionControl.DROP, so a slow or absent subscriber never blocks the loop (measured by
-scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
+cheap change signatures. Per published sample: build the payload document
+(fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
+put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
+the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
 Queryables run on Zenoh's threads and only read cached bytes or thread-safe snapshots.
 """
 
@@ -22,9 +22,11 @@ import zenoh
 
 from fcsitl.control.base import FlightController
 from fcsitl.vehicle.vehicle import Vehicle
-from fcsitl.zenoh.payloads import InfoPayload, ParamsPayload, Payload
+from fcsitl.zenoh.payloads import InfoPayload, ParamsPayload
 from fcsitl.zenoh.samples import (
+    Document,
     control_payload,
+    encode,
     faults_payload,
     observer_payload,
     state_payload,
@@ -129,7 +131,7 @@ class TelemetryPublisher:
             return (faults.version,)
         return (faults.version, *(f.active(t_s) for _, f in faults.items()))
 
-    def _payload(self, key: str, t_s: float, truth: TruthState) -> Payload:
+    def _payload(self, key: str, t_s: float, truth: TruthState) -> Document:
         src, name = self._source, self.vehicle
         if key == "truth":
             return truth_payload(name, truth)
@@ -147,7 +149,7 @@ class TelemetryPublisher:
 
     def _publish(self, key: str, t_s: float, truth: TruthState) -> None:
         try:
-            data = self._payload(key, t_s, truth).model_dump_json().encode()
+            data = encode(self._payload(key, t_s, truth))
         except ValueError:
             self.stats.errors += 1
             if self.stats.errors == 1:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import pydantic
@@ -13,9 +14,10 @@ from fcsitl.vehicle.failsafe import FailsafeState
 from fcsitl.vehicle.interface import (
     BatteryState, FlightMode, HomePosition, LandedState, SensorHealth, VehicleSnapshot,
 )
-from fcsitl.zenoh.payloads import ALL_MODELS, SCHEMA_VERSION, StatePayload
+from fcsitl.zenoh.payloads import ALL_MODELS, SCHEMA_VERSION, TELEMETRY_MODELS, StatePayload
 from fcsitl.zenoh.samples import (
-    control_payload, faults_payload, observer_payload, state_payload, status_payload,
+    control_payload, encode, faults_payload, observer_payload, state_payload, status_payload,
+    truth_payload,
 )
 from fcsitl.zenoh.schedule import RateSchedule
 from fcsitl.zenoh.schemas import SCHEMA_DIR, schema_documents
@@ -48,24 +50,46 @@ def test_builders_map_nan_to_null_only_where_the_schema_allows_it():
     s = _snapshot()
     setpoint = TrajectorySetpoint(3.0, position_ned_m=(1.5, math.nan, -3.0))
     control = control_payload("v1", "nptsm2", s, setpoint, AppliedWrench(15.0, (0.0, 0.0, 0.0)))
-    assert control.position_setpoint_ned_m == (1.5, None, -3.0)
-    assert control.position_error_ned_m == pytest.approx((-0.5, None, 0.0))
-    assert control.attitude_setpoint_rpy_rad == (0.01, None, None)
+    assert control["position_setpoint_ned_m"] == (1.5, None, -3.0)
+    assert control["position_error_ned_m"] == pytest.approx((-0.5, None, 0.0))
+    assert control["attitude_setpoint_rpy_rad"] == (0.01, None, None)
     observer = observer_payload("v1", "nptsm2", 3.0, s.internals)
-    assert observer.disturbance_accel_ned_m_s2 == (0.1, None, None)
-    assert observer.disturbance_estimate == {"x": 0.1, "yaw": None}
-    assert observer.fault_estimate == {"rho1": 0.3}
+    assert observer["disturbance_accel_ned_m_s2"] == (0.1, None, None)
+    assert observer["disturbance_estimate"] == {"x": 0.1, "yaw": None}
+    assert observer["fault_estimate"] == {"rho1": 0.3}
     status = status_payload("v1", s, FailsafeState())
-    assert status.battery.remaining_fraction is None and status.mode == "POSCTL"
-    assert status.px4_custom_mode == FlightMode.POSCTL.custom_mode
+    assert status["battery"]["remaining_fraction"] is None and status["mode"] == "POSCTL"
+    assert status["px4_custom_mode"] == FlightMode.POSCTL.custom_mode
     fault = Fault(unit=FaultUnit.MOTOR, instance=2, type=FaultType.STUCK_COMMAND, start_s=1.0)
     faults = faults_payload("v1", 3.0, [(7, fault)])
-    assert faults.active_count == 1 and faults.faults[0].end_s is None
-    assert faults.faults[0].magnitude is None
+    assert faults["active_count"] == 1 and faults["faults"][0]["end_s"] is None
+    assert faults["faults"][0]["magnitude"] is None
     for topic, payload in [("control", control), ("observer", observer), ("status", status),
                            ("faults", faults), ("state", state_payload("v1", s))]:
-        assert payload.schema_version == SCHEMA_VERSION
-        check_payload(topic, payload.model_dump(mode="json"))
+        assert payload["schema_version"] == SCHEMA_VERSION
+        wire = json.loads(encode(payload))
+        check_payload(topic, wire)  # the committed JSON Schema
+        model = TELEMETRY_MODELS[topic].model_validate(wire)  # the pydantic model, same fields
+        assert set(wire) == set(type(model).model_fields)
+
+
+def test_every_builder_document_is_its_model_exactly():
+    from sim.types import TruthState
+
+    truth = TruthState(2.0, (1.0, 2.0, -3.0), (0.1, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                       (0.0, 0.0, 0.2), (800.0,) * 4, (3.6,) * 4, 14.4, (0.0, 0.0, 0.0),
+                       (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), False, math.nan)
+    document = truth_payload("v1", truth)
+    model = TELEMETRY_MODELS["truth"].model_validate(json.loads(encode(document)))
+    assert json.loads(model.model_dump_json()) == json.loads(encode(document))
+
+
+def test_a_non_finite_value_in_a_non_nullable_field_is_refused_by_the_builder():
+    s = _snapshot()
+    with pytest.raises(ValueError, match="state payload"):
+        state_payload("v1", s._replace(position_ned_m=(math.nan, 0.0, 0.0)))
+    with pytest.raises(ValueError, match="control payload"):
+        control_payload("v1", "nptsm2", s, None, AppliedWrench(math.inf, (0.0, 0.0, 0.0)))
 
 
 def test_a_nan_in_a_non_nullable_field_is_refused():
