@@ -223,59 +223,74 @@ class Plant:
     # ------------------------------------------------------------------ stepping
     def step(self, command: PlantCommand) -> None:
         """Advance one dt_s holding `command`."""
-        t = self._k * self.dt_s
-        if command is not self._command:
-            self._set_command(command)
-        if self._motor_mode:
-            if self.faults.version != self._fault_version or t >= self._fault_next_s:
-                self._refresh_faults(t)
-            self._w, self._thrusts, thrust, tx, ty, tz, hz = self._rotor_stage(
-                self._w, self._sp, self._rho, self._bias, self._w_fixed
-            )
-        else:
-            thrust, tx, ty, tz = self._wrench_cmd
-            hz = 0.0
-        if self._actuator_disturbance.disturbances:
-            d_thrust, dx, dy, dz = self._actuator_disturbance.step(t)
-            thrust, tx, ty, tz = thrust + d_thrust, tx + dx, ty + dy, tz + dz
-        self._wrench = (thrust, tx, ty, tz)
-        if self._disturbance.disturbances:
-            (fn, fe, fd), dtorque = self._dist_force, self._dist_torque = self._disturbance.evaluate(t)
-            inv_m = self._inv_m
-            tx, ty, tz = tx + dtorque[0], ty + dtorque[1], tz + dtorque[2]
-            fn, fe, fd = fn * inv_m, fe * inv_m, fd * inv_m + self._g
-        else:
-            fn = fe = 0.0
-            fd = self._g
-        if self._gust is None:
-            wn, we, wd = self._wind_now = self._wind_const
-        else:
-            gn, ge, gd = self._gust.step()
-            cn, ce, cd = self._wind_const
-            wn, we, wd = self._wind_now = (cn + gn, ce + ge, cd + gd)
-        u = (self._neg2_inv_m * thrust, tx, ty, tz, fn, fe, fd, wn, we, wd, hz)
-        s = self._s_prev = self._s
-        if self._on_ground:
-            qx, qy = s[7], s[8]
-            if 0.5 * u[0] * (1.0 - 2.0 * (qx * qx + qy * qy)) + fd < 0.0:
-                self._on_ground = False
-        if not self._on_ground:
-            new = self._rk4(s, u)
-            if new[2] >= self._ground_z:
-                self._touchdown_speed = new[5]
-                new = (new[0], new[1], self._ground_z, 0.0, 0.0, 0.0, *level_keep_heading(*new[6:10]), 0.0, 0.0, 0.0)
-                self._on_ground = True
-            self._s = new
-        self._k += 1
-        self._truth = None
-        if self._k % self._battery_every == 0:
-            self.battery.update(self._battery_every * self.dt_s, self._shaft_power_W())
+        self.step_many(command, 1)
 
     def step_many(self, command: PlantCommand, n: int) -> None:
-        """Advance n steps holding `command`."""
-        step = self.step
+        """Advance n steps of dt_s holding `command` (module docstring, 1-3 each step); the
+        per-step state lives in locals and is stored back before anything else reads it."""
+        if command is not self._command:
+            self._set_command(command)
+        if n <= 0:
+            return
+        dt = self.dt_s
+        faults = self.faults
+        rk4, rotor_stage = self._rk4, self._rotor_stage
+        actuator = self._actuator_disturbance if self._actuator_disturbance.disturbances else None
+        field = self._disturbance if self._disturbance.disturbances else None
+        gust, wind_const = self._gust, self._wind_const
+        motor_mode, battery_every = self._motor_mode, self._battery_every
+        inv_m, g, neg2_inv_m, ground_z = self._inv_m, self._g, self._neg2_inv_m, self._ground_z
+        k, s, w, thrusts = self._k, self._s, self._w, self._thrusts
         for _ in range(n):
-            step(command)
+            t = k * dt
+            if motor_mode:
+                if faults.version != self._fault_version or t >= self._fault_next_s:
+                    self._w = w  # stuck-speed faults capture the current rotor speed
+                    self._refresh_faults(t)
+                w, thrusts, thrust, tx, ty, tz, hz = rotor_stage(
+                    w, self._sp, self._rho, self._bias, self._w_fixed
+                )
+            else:
+                thrust, tx, ty, tz = self._wrench_cmd
+                hz = 0.0
+            if actuator is not None:
+                d_thrust, dx, dy, dz = actuator.step(t)
+                thrust, tx, ty, tz = thrust + d_thrust, tx + dx, ty + dy, tz + dz
+            wrench = (thrust, tx, ty, tz)
+            if field is not None:
+                (fn, fe, fd), dtorque = self._dist_force, self._dist_torque = field.evaluate(t)
+                tx, ty, tz = tx + dtorque[0], ty + dtorque[1], tz + dtorque[2]
+                fn, fe, fd = fn * inv_m, fe * inv_m, fd * inv_m + g
+            else:
+                fn = fe = 0.0
+                fd = g
+            if gust is None:
+                wn, we, wd = wind = wind_const
+            else:
+                gn, ge, gd = gust.step()
+                cn, ce, cd = wind_const
+                wn, we, wd = wind = (cn + gn, ce + ge, cd + gd)
+            t2 = neg2_inv_m * thrust
+            s_prev = s
+            if self._on_ground:
+                qx, qy = s[7], s[8]
+                if 0.5 * t2 * (1.0 - 2.0 * (qx * qx + qy * qy)) + fd < 0.0:
+                    self._on_ground = False
+            if not self._on_ground:
+                new = rk4(s, (t2, tx, ty, tz, fn, fe, fd, wn, we, wd, hz))
+                if new[2] >= ground_z:
+                    self._touchdown_speed = new[5]
+                    new = (new[0], new[1], ground_z, 0.0, 0.0, 0.0, *level_keep_heading(*new[6:10]),
+                           0.0, 0.0, 0.0)
+                    self._on_ground = True
+                s = new
+            k += 1
+            if k % battery_every == 0:
+                self._w, self._wrench = w, wrench  # what the shaft power is computed from
+                self.battery.update(battery_every * dt, self._shaft_power_W())
+        self._k, self._s, self._s_prev, self._w, self._thrusts = k, s, s_prev, w, thrusts
+        self._wrench, self._wind_now = wrench, wind
+        self._truth = None
 
     # ------------------------------------------------------------------ internals
     def _set_command(self, command: PlantCommand) -> None:

@@ -297,11 +297,12 @@ class VehicleRuntime:
         for event in self.vehicle.drain_events():
             self.endpoint.statustext(int(event.severity), event.text)
         self.endpoint.on_tick(t)
-        self.signals.write(
-            truth, estimate.position_ned_m,
-            sp.position_ned_m if (sp := self.vehicle.last_setpoint) is not None else NAN3,
-            self.controller.applied(), command, self.controller.internals(),
-        )
+        if self.signals.row_due():
+            self.signals.write(
+                truth, estimate.position_ned_m,
+                sp.position_ned_m if (sp := self.vehicle.last_setpoint) is not None else NAN3,
+                self.controller.applied(), command, self.controller.internals(),
+            )
         if self.telemetry is not None:
             self.telemetry.on_tick(t, truth)
         self.ticks += 1

@@ -1,4 +1,4 @@
-"""High-rate log of the loop's internal signals: one CSV row per control tick.
+"""High-rate log of the loop's internal signals: one CSV row per `decimation` control ticks.
 
 Columns: sim time, plant truth (position NED, attitude quaternion), the estimate's position,
 the setpoint, the applied wrench, motor commands and every controller internal (disturbance
@@ -50,6 +50,11 @@ class SignalLog:
         self._decimation = max(1, decimation)
         self._count = 0
 
+    def row_due(self) -> bool:
+        """Count one control tick; True on every `decimation`-th (then call `write`)."""
+        self._count += 1
+        return (self._count - 1) % self._decimation == 0
+
     def write(
         self,
         truth: TruthState,
@@ -59,10 +64,7 @@ class SignalLog:
         command: PlantCommand,
         internals: ControllerInternals,
     ) -> None:
-        """One row (every `decimation`-th call)."""
-        self._count += 1
-        if (self._count - 1) % self._decimation:
-            return
+        """One row."""
         motors = command.normalised if isinstance(command, MotorCommand) else NAN4
         d, s = internals.disturbance_estimate, internals.sliding
         self._file.write(ROW_FORMAT % (
