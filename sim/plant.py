@@ -201,22 +201,22 @@ class Plant:
             thrust, tx, ty, tz = self._wrench
             rotor_speed = tuple(self._w) if self._motor_mode else (NAN,) * 4
             motor_thrust = tuple(self._thrusts) if self._motor_mode else (NAN,) * 4
-            self._truth = TruthState(
-                t_s=self.t_s,
-                position_ned_m=(s[0], s[1], s[2]),
-                velocity_ned_m_s=(s[3], s[4], s[5]),
-                quaternion_wxyz=(s[6], s[7], s[8], s[9]),
-                angular_velocity_frd_rad_s=(s[10], s[11], s[12]),
-                acceleration_ned_m_s2=self.acceleration_ned_m_s2,
-                rotor_speed_rad_s=rotor_speed,
-                motor_thrust_N=motor_thrust,
-                thrust_N=thrust,
-                torque_frd_Nm=(tx, ty, tz),
-                disturbance_force_ned_N=self._dist_force,
-                disturbance_torque_frd_Nm=self._dist_torque,
-                wind_ned_m_s=self._wind_now,
-                on_ground=self._on_ground,
-                last_touchdown_speed_m_s=self._touchdown_speed,
+            self._truth = TruthState(  # positional, in TruthState's field order
+                self._k * self.dt_s,
+                (s[0], s[1], s[2]),
+                (s[3], s[4], s[5]),
+                (s[6], s[7], s[8], s[9]),
+                (s[10], s[11], s[12]),
+                self.acceleration_ned_m_s2,
+                rotor_speed,
+                motor_thrust,
+                thrust,
+                (tx, ty, tz),
+                self._dist_force,
+                self._dist_torque,
+                self._wind_now,
+                self._on_ground,
+                self._touchdown_speed,
             )
         return self._truth
 

@@ -162,6 +162,9 @@ class SensorSuite:
         self._rng = rng
         self._pool: list[float] = []
         self._pool_index = 0
+        imu = config.imu
+        self._imu_constants = (plant.airframe.gravity_m_s2, imu.accel_noise_m_s2, imu.gyro_noise_rad_s,
+                               tuple(imu.accel_bias_m_s2), tuple(imu.gyro_bias_rad_s))
         home = config.home
         self._home_plane = LocalTangentPlane(home.latitude_deg, home.longitude_deg, home.altitude_m)
         # Per sensor, in SensorReadings order: its clock, the fault units that silence it, its sampler.
@@ -212,17 +215,16 @@ class SensorSuite:
         return SensorReadings(*samples)
 
     def _sample_imu(self, truth: TruthState) -> ImuSample:
-        c = self.config.imu
-        g = self.plant.airframe.gravity_m_s2
+        g, accel_sigma, gyro_sigma, (bax, bay, baz), (bgx, bgy, bgz) = self._imu_constants
         an, ae, ad = truth.acceleration_ned_m_s2
-        f = rotate_world_to_body(truth.quaternion_wxyz, (an, ae, ad - g))
-        na = self._noise(c.accel_noise_m_s2)
-        ng = self._noise(c.gyro_noise_rad_s)
-        ba, bg, w = c.accel_bias_m_s2, c.gyro_bias_rad_s, truth.angular_velocity_frd_rad_s
+        fx, fy, fz = rotate_world_to_body(truth.quaternion_wxyz, (an, ae, ad - g))
+        nax, nay, naz = self._noise(accel_sigma)
+        ngx, ngy, ngz = self._noise(gyro_sigma)
+        p, q, r = truth.angular_velocity_frd_rad_s
         return ImuSample(
             truth.t_s,
-            (f[0] + ba[0] + na[0], f[1] + ba[1] + na[1], f[2] + ba[2] + na[2]),
-            (w[0] + bg[0] + ng[0], w[1] + bg[1] + ng[1], w[2] + bg[2] + ng[2]),
+            (fx + bax + nax, fy + bay + nay, fz + baz + naz),
+            (p + bgx + ngx, q + bgy + ngy, r + bgz + ngz),
         )
 
     def _sample_gps(self, truth: TruthState) -> GpsSample:
