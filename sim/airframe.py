@@ -103,6 +103,10 @@ class Airframe(StrictModel):
     motor: MotorConfig
     rotors: list[RotorConfig] = Field(min_length=4, max_length=4)
     battery: BatteryConfig = BatteryConfig()
+    # Gains files tuned for this airframe, by controller name (a bare name is
+    # configs/controllers/NAME.toml); every flight of the airframe uses them unless the
+    # flight names its own (fcsitl.control.registry.gains_path_for).
+    controller_gains: dict[str, str] = {}
 
     @property
     def weight_N(self) -> float:

@@ -7,7 +7,8 @@ flies it with is a bench choice, kept beside it in configs/bench/<scenario name>
 
 Each value is a gains file: a bare name means configs/controllers/NAME.toml, anything else a
 path (relative to the repository root). `run_flight` uses the override when no explicit
-gains_path is given; without a bench file every controller flies its default gains.
+gains_path is given; without one a controller flies the airframe's choice
+(`controller_gains` in configs/airframes/NAME.toml), else its default gains.
 
     ise_floor = { altitude_disturbance_down = false }
 
@@ -21,22 +22,11 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from fcsitl.control.registry import CONTROLLER_CONFIG_DIR
+from fcsitl.control.registry import REPO_ROOT, gains_file
 from sim.config_io import ConfigError, read_toml
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 BENCH_CONFIG_DIR = REPO_ROOT / "configs" / "bench"
 KNOWN_KEYS = {"controller_gains", "ise_floor"}
-
-
-def _gains_file(value: str, source: Path) -> Path:
-    if "/" not in value and not value.endswith(".toml"):
-        path = CONTROLLER_CONFIG_DIR / f"{value}.toml"
-    else:
-        path = Path(value) if Path(value).is_absolute() else REPO_ROOT / value
-    if not path.is_file():
-        raise ConfigError(f"{source}: key 'controller_gains': gains file {value!r} not found ({path})")
-    return path
 
 
 def _settings(scenario_name: str, config_dir: Path) -> tuple[Path, dict]:
@@ -56,7 +46,7 @@ def scenario_gains(scenario_name: str, config_dir: Path = BENCH_CONFIG_DIR) -> d
     table = data.get("controller_gains", {})
     if not isinstance(table, dict) or not all(isinstance(v, str) for v in table.values()):
         raise ConfigError(f"{source}: key 'controller_gains': must map names to gains files")
-    return {name: _gains_file(value, source) for name, value in table.items()}
+    return {name: gains_file(value, source) for name, value in table.items()}
 
 
 def gains_path_for_flight(scenario_name: str, controller_name: str) -> Path | None:

@@ -25,7 +25,7 @@ import numpy as np
 from fcsitl.bench.bench_gains import gains_path_for_flight
 from fcsitl.bench.record import CHANNELS, INPUTS, FlightRecord
 from fcsitl.control.heading import thrust_acceleration_ned
-from fcsitl.control.registry import build_controller
+from fcsitl.control.registry import build_controller, gains_path_for
 from fcsitl.control.types import StateEstimate, TrajectorySetpoint
 from fcsitl.model_from_airframe import vehicle_model_from_airframe
 from sim.airframe import load_airframe
@@ -64,6 +64,8 @@ def run_flight(
     model = vehicle_model_from_airframe(airframe, scenario.actuation)
     if gains_path is None:  # per-scenario bench override (configs/bench/, bench_gains.py)
         gains_path = gains_path_for_flight(scenario.name, controller_name)
+    if gains_path is None:  # else the airframe's own choice, else the controller's default
+        gains_path = gains_path_for(controller_name, airframe.controller_gains, scenario.airframe)
     controller = build_controller(controller_name, model, gains_path)
     plant = build_plant(scenario, airframe)
     navigator = build_navigator(scenario)
@@ -172,5 +174,5 @@ def run_flight(
         diverged=diverged,
         nan=nan,
         extra={k: internals.extra[k] for k in REPORTED_EXTRA_KEYS if k in internals.extra},
-        gains=Path(gains_path).stem if gains_path is not None else controller_name,
+        gains=Path(gains_path).stem,
     )

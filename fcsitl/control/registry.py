@@ -5,15 +5,16 @@
   (PositionLaw, AttitudeLaw): the laws are composed into a CascadeController with the
   actuator stage the model asks for and the loop rates of the gains file's `[rates]` table
   (attitude_hz = tick rate, position_hz must divide it).
-* `build_controller(name, model, gains_path=None)`: a bare name reads
-  configs/controllers/NAME.toml at the repository root (next to fcsitl/).
+* `build_controller(name, model, gains_path=None)`: without a path, reads
+  configs/controllers/NAME.toml at the repository root (next to fcsitl/);
+  `gains_path_for(name, airframe.controller_gains)` gives the airframe's own choice first.
 """
 
 from __future__ import annotations
 
 import importlib
 import pkgutil
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from fcsitl.control.allocation import actuator_for
@@ -23,7 +24,8 @@ from fcsitl.control.cascade import CascadeController
 from fcsitl.control.gains import load_loop_rates
 from sim.config_io import ConfigError
 
-CONTROLLER_CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "controllers"
+REPO_ROOT = Path(__file__).resolve().parents[2]
+CONTROLLER_CONFIG_DIR = REPO_ROOT / "configs" / "controllers"
 
 ControllerFactory = Callable[[VehicleModel, Path], FlightController]
 LawsFactory = Callable[[VehicleModel, Path], tuple[PositionLaw, AttitudeLaw]]
@@ -70,8 +72,24 @@ def controller_names() -> list[str]:
     return sorted(_FACTORIES)
 
 
-def gains_path_for(name: str) -> Path:
-    """configs/controllers/NAME.toml."""
+def gains_file(value: str, source: str | Path) -> Path:
+    """The gains file `value` names: a bare name is configs/controllers/NAME.toml, anything
+    else a path (relative to the repository root). ConfigError naming `source` if missing."""
+    if "/" not in value and not value.endswith(".toml"):
+        path = CONTROLLER_CONFIG_DIR / f"{value}.toml"
+    else:
+        path = Path(value) if Path(value).is_absolute() else REPO_ROOT / value
+    if not path.is_file():
+        raise ConfigError(f"{source}: key 'controller_gains': gains file {value!r} not found ({path})")
+    return path
+
+
+def gains_path_for(name: str, airframe_gains: Mapping[str, str] | None = None,
+                   source: str | Path = "airframe") -> Path:
+    """The gains controller `name` flies: the airframe's choice for it (Airframe.controller_gains,
+    read from `source`) when it has one, else configs/controllers/NAME.toml."""
+    if airframe_gains and name in airframe_gains:
+        return gains_file(airframe_gains[name], source)
     return CONTROLLER_CONFIG_DIR / f"{name}.toml"
 
 

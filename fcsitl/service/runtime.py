@@ -25,7 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
-from fcsitl.control.registry import build_controller, controller_names
+from fcsitl.control.registry import (
+    CONTROLLER_CONFIG_DIR,
+    build_controller,
+    controller_names,
+    gains_path_for,
+)
 from fcsitl.control.types import StateEstimate
 from fcsitl.mavlink.endpoint import MavlinkEndpoint
 from fcsitl.mavlink.event_streams import EventStreamConfig
@@ -155,7 +160,9 @@ class VehicleRuntime:
         self.params.set("FC_CTRL", names.index(config.controller))
         self.airframe = load_airframe(config.airframe)
         self.model = vehicle_model_from_airframe(self.airframe)
-        self.controller = build_controller(self.controller_name, self.model)
+        self.gains_path = gains_path_for(self.controller_name, self.airframe.controller_gains,
+                                         f"airframe {config.airframe}")
+        self.controller = build_controller(self.controller_name, self.model, self.gains_path)
         seq = np.random.SeedSequence(config.plant.seed + 1000 * config.instance)
         plant_rng, sensor_rng, nav_rng = (np.random.default_rng(s) for s in seq.spawn(3))
         self.plant = Plant(self.airframe, plant_rng, dt_s=config.plant.dt_s, initial=InitialState())
@@ -227,16 +234,24 @@ class VehicleRuntime:
         return self.ticks * self.tick_dt_s
 
     def ready_line(self) -> str:
-        """`ready sysid=N gcs=HOST:PORT api=HOST:PORT` with the bound local addresses."""
+        """`ready sysid=N gcs=HOST:PORT api=HOST:PORT controller=NAME gains=FILE zenoh=... log=DIR`
+        with the bound local addresses."""
         addresses = self.endpoint.local_addresses()
         parts = [f"ready sysid={self.config.sysid}"]
         for name in ("gcs", "api"):
             host, port = addresses[name]
             parts.append(f"{name}={host}:{port}")
         parts.append(f"controller={self.controller_name}")
+        parts.append(f"gains={self.gains_name}")
         parts.append(f"zenoh={','.join(self.zenoh_endpoints) or 'off'}")
         parts.append(f"log={self.paths.run_dir}")
         return " ".join(parts)
+
+    @property
+    def gains_name(self) -> str:
+        """The gains file flown: its stem when in configs/controllers/, else its path."""
+        path = self.gains_path
+        return path.stem if path.parent == CONTROLLER_CONFIG_DIR else str(path)
 
     def realtime_stats(self) -> RealTimeStats:
         return self.pacer.stats(fresh=True)

@@ -64,6 +64,7 @@ def attach_telemetry(runtime: Attachable) -> tuple[TelemetryPublisher | None, li
         return InfoPayload(
             vehicle=name, t_s=publisher.t_s, sysid=config.sysid, instance=config.instance,
             airframe=runtime.airframe.name, controller=runtime.controller_name,
+            gains=runtime.gains_name,
             versions=versions_now,
             mavlink={k: f"{h}:{p}" for k, (h, p) in runtime.endpoint.local_addresses().items()},
             zenoh_endpoints=opened.endpoints,

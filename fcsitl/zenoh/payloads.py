@@ -196,6 +196,7 @@ class ParamsPayload(Payload):
 class InfoPayload(Payload):
     """Reply of the `fcsitl/<vehicle>/info` queryable: identity, versions, ports.
 
+    gains: the controller's gains file (configs/controllers/NAME.toml stem, else its path);
     mavlink: link name -> bound local "HOST:PORT"; zenoh_endpoints: where this vehicle listens;
     rates_hz: the configured publication rate per key.
     """
@@ -204,6 +205,7 @@ class InfoPayload(Payload):
     instance: int
     airframe: str
     controller: str
+    gains: str
     versions: dict[str, str]
     mavlink: dict[str, str]
     zenoh_endpoints: list[str]
