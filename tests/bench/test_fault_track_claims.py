@@ -59,8 +59,6 @@ def test_nptsm2_max_altitude_error_after_the_fault_vs_ptsm(results):
     assert after["nptsm2"] < after["ptsm"]
 
 
-@pytest.mark.xfail(strict=True, reason="does not hold: on z ntsmc's largest error after the fault "
-                   "is slightly lower (~2.2 vs ~2.5 mm; docs/benchmarks.md)")
 def test_nptsm2_max_altitude_error_after_the_fault_vs_ntsmc(results):
     after = {n: results[n]["max_abs_error_after_fault"]["z"] for n in ("nptsm2", "ntsmc")}
     assert after["nptsm2"] < after["ntsmc"]
