@@ -59,6 +59,49 @@ SECTIONS = [
 ]
 
 
+def _pct(value) -> str:
+    return "-" if value is None else f"{value:.1f} %"
+
+
+def _metric(group: str, channel: str):
+    return lambda r: _f((r.get(group) or {}).get(channel))
+
+
+# Published figures of seeds 002-004 beside ours (label, the paper's figure, how to read ours
+# from a bench result); the seeds' own tests assert these claims.
+PAPER_FIGURES = {
+    "seed002": [
+        ("transmission reduction vs continuous sampling", "> 95 %",
+         lambda r: _pct(r.get("transmission_reduction_pct"))),
+        ("transmissions (events)", "-", lambda r: _f(r.get("transmissions"))),
+        ("RMSE x / y / z (m)", "- (figures only)",
+         lambda r: " / ".join(_f(r["rmse"][c], 3) for c in POSITION)),
+    ],
+    "seed003": [
+        ("RMSE z (m)", "0.0385", _metric("rmse", "z")),
+        ("RMSE roll (rad)", "0.0233", _metric("rmse", "roll")),
+        ("RMSE pitch (rad)", "0.0207", _metric("rmse", "pitch")),
+        ("RMSE yaw (rad)", "0.0139", _metric("rmse", "yaw")),
+    ],
+    "seed004": [
+        ("altitude error after the faults, max (m)", "< 0.2 (2 % of 10 m)",
+         _metric("max_abs_error_after_fault", "z")),
+        ("RMS roll / pitch / yaw (rad)", "Table 1 (digits lost)",
+         lambda r: " / ".join(_f(r["rmse"][c], 3) for c in ("roll", "pitch", "yaw"))),
+        ("RMS z (m)", "Table 1 (digits lost)", _metric("rmse", "z")),
+    ],
+}
+
+
+def _paper_table(key: str, controllers: tuple[str, ...], by: dict) -> list[str]:
+    """| figure | paper | <controller> ... | for PAPER_FIGURES[key]."""
+    rows = [f"| figure | paper | {' | '.join(f'`{c}`' for c in controllers)} |",
+            "| --- | --- |" + " --- |" * len(controllers)]
+    for label, paper, read in PAPER_FIGURES[key]:
+        rows.append(f"| {label} | {paper} | {' | '.join(read(by[c]) for c in controllers)} |")
+    return rows
+
+
 def _fly(job: tuple[str, str]):
     scenario, controller = job
     start = time.perf_counter()
@@ -361,9 +404,11 @@ def main() -> int:
             out.append(STATIC["seed000"])
         elif sec["key"].startswith("seed00") and sec["key"] not in ("seed000-hover",):
             seed_ctrl = sec["controllers"][0]
+            out.append("\nThe paper's figures beside ours (the seed's claims are asserted in its tests):\n")
+            out.extend(_paper_table(sec["key"], sec["controllers"], by))
             ok = all(by["nptsm2"]["ise"][a] < by[seed_ctrl]["ise"][a] for a in POSITION)
-            out.append(f"\n`nptsm2` (default gains) below `{seed_ctrl}` on x, y and z ISE: "
-                       f"{_verdict(ok)}. The seed's own claims are checked in its tests.\n")
+            out.append(f"\n`nptsm2` (gains `{by['nptsm2']['gains']}`) below `{seed_ctrl}` on x, y and "
+                       f"z ISE: {_verdict(ok)}.\n")
         fig_paths = write_plots(recs, fig_dir)
         print("wrote " + ", ".join(p.name for p in fig_paths), file=sys.stderr)
         out.append("")
