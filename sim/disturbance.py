@@ -27,6 +27,8 @@ W20 at low altitude). Dryden's lateral/vertical second-order shaping is not mode
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import math
 from typing import Annotated, Literal
 
@@ -132,17 +134,27 @@ class DisturbanceField:
     def set(self, disturbances: list[Disturbance]) -> None:
         """Replace the disturbances (run-time change)."""
         self.disturbances = list(disturbances)
-        self._force, self._torque = [], []
+        force: list[list[tuple[float, Callable[[float], float]]]] = [[], [], []]
+        torque: list[list[tuple[float, Callable[[float], float]]]] = [[], [], []]
+        inertia = tuple(tuple(float(v) for v in row) for row in self._inertia)
         for d in self.disturbances:
             axes = (d.x, d.y, d.z)
-            if d.channel == "force_ned_N":
-                self._force.append((1.0, axes))
-            elif d.channel == "acceleration_ned_m_s2":
-                self._force.append((self._mass_kg, axes))
+            if d.channel in ("force_ned_N", "acceleration_ned_m_s2"):
+                scale = 1.0 if d.channel == "force_ned_N" else self._mass_kg
+                for terms, axis in zip(force, axes):
+                    if axis is not None:
+                        terms.append((scale, axis.value_at))
             elif d.channel == "torque_frd_Nm":
-                self._torque.append((None, axes))
-            else:
-                self._torque.append((self._inertia, axes))
+                for terms, axis in zip(torque, axes):
+                    if axis is not None:
+                        terms.append((1.0, axis.value_at))
+            else:  # angular acceleration (rad/s^2, FRD): torque = I a, column by column
+                for column, axis in enumerate(axes):
+                    if axis is not None:
+                        for row in range(3):
+                            torque[row].append((inertia[row][column], axis.value_at))
+        self._force = tuple(tuple(terms) for terms in force)
+        self._torque = tuple(tuple(terms) for terms in torque)
 
     @property
     def empty(self) -> bool:
@@ -150,23 +162,21 @@ class DisturbanceField:
         return not self.disturbances
 
     def evaluate(self, t_s: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """(force_ned_N, torque_frd_Nm) at t."""
-        fx = fy = fz = 0.0
-        for scale, (x, y, z) in self._force:
-            fx += scale * (x.value_at(t_s) if x is not None else 0.0)
-            fy += scale * (y.value_at(t_s) if y is not None else 0.0)
-            fz += scale * (z.value_at(t_s) if z is not None else 0.0)
-        tx = ty = tz = 0.0
-        for inertia, (x, y, z) in self._torque:
-            ax = x.value_at(t_s) if x is not None else 0.0
-            ay = y.value_at(t_s) if y is not None else 0.0
-            az = z.value_at(t_s) if z is not None else 0.0
-            if inertia is None:
-                tx, ty, tz = tx + ax, ty + ay, tz + az
-            else:
-                tx += float(inertia[0, 0] * ax + inertia[0, 1] * ay + inertia[0, 2] * az)
-                ty += float(inertia[1, 0] * ax + inertia[1, 1] * ay + inertia[1, 2] * az)
-                tz += float(inertia[2, 0] * ax + inertia[2, 1] * ay + inertia[2, 2] * az)
+        """(force_ned_N, torque_frd_Nm) at t: per axis, the sum of scale x profile(t)."""
+        (fx_terms, fy_terms, fz_terms), (tx_terms, ty_terms, tz_terms) = self._force, self._torque
+        fx = fy = fz = tx = ty = tz = 0.0
+        for scale, value_at in fx_terms:
+            fx += scale * value_at(t_s)
+        for scale, value_at in fy_terms:
+            fy += scale * value_at(t_s)
+        for scale, value_at in fz_terms:
+            fz += scale * value_at(t_s)
+        for scale, value_at in tx_terms:
+            tx += scale * value_at(t_s)
+        for scale, value_at in ty_terms:
+            ty += scale * value_at(t_s)
+        for scale, value_at in tz_terms:
+            tz += scale * value_at(t_s)
         return (fx, fy, fz), (tx, ty, tz)
 
 
