@@ -62,6 +62,7 @@ PX4_DEFINITIONS: tuple[ParamDef, ...] = (
     _d("MPC_ACC_HOR", F, 3.0, 0.5, 15.0, "m/s^2", "Horizontal acceleration in auto modes"),
     _d("MPC_ACC_UP_MAX", F, 4.0, 0.5, 15.0, "m/s^2", "Maximum upward acceleration"),
     _d("MPC_ACC_DOWN_MAX", F, 3.0, 0.5, 15.0, "m/s^2", "Maximum downward acceleration"),
+    _d("MPC_JERK_AUTO", F, 4.0, 1.0, 80.0, "m/s^3", "Jerk limit in auto modes"),
     _d("MPC_LAND_SPEED", F, 0.7, 0.1, 4.0, "m/s", "Final landing descent speed"),
     _d("MPC_LAND_ALT1", F, 10.0, 0.0, 122.0, "m", "Below it the landing descent slows"),
     _d("MPC_LAND_ALT2", F, 5.0, 0.0, 122.0, "m", "Below it the descent is MPC_LAND_SPEED"),

@@ -7,7 +7,8 @@ Modes (PX4 multicopter behaviour, simplified):
   set (the vehicle switches to HOLD, as PX4 does) and HOLD continues the same reference at the
   takeoff target.
 - LAND: brake, then descend at MPC_Z_VEL_MAX_DN above MPC_LAND_ALT1, blending down to
-  MPC_LAND_SPEED below MPC_LAND_ALT2 (heights above home), until the land detector fires.
+  MPC_LAND_SPEED below MPC_LAND_ALT2 (heights above home), until the land detector fires; the
+  descent speed ramps under MPC_ACC_DOWN_MAX and MPC_JERK_AUTO.
 - RETURN: climb to the return height (RTL_RETURN_ALT, lowered inside the RTL_CONE_ANG cone,
   never below RTL_DESCEND_ALT; no climb if already higher), fly home at the cruise speed,
   descend to RTL_DESCEND_ALT, wait RTL_LAND_DELAY (-1: stay), then land as in LAND.
@@ -15,6 +16,8 @@ Modes (PX4 multicopter behaviour, simplified):
   into an AttitudeCommand (thrust = thrust_normalised * VehicleModel.thrust_max_N).
 - MISSION: fly the mission executor's current leg (`fly_leg`): GOTO/TAKEOFF/HOLD retarget the
   same continuous reference, LAND and RETURN behave as the modes of that name.
+Every auto-mode reference is jerk-limited (MPC_JERK_AUTO, reference.py); stopping points are
+where that reference comes to rest.
 Positions in m NED (local frame), speeds m/s, heights above home m. Pure: explicit t and dt.
 """
 
@@ -34,7 +37,7 @@ from fcsitl.vehicle.interface import (
 )
 from fcsitl.vehicle.mission import LegKind, MissionLeg
 from fcsitl.vehicle.params import param
-from fcsitl.vehicle.reference import SmoothReference, stopping_point
+from fcsitl.vehicle.reference import SmoothReference, ramp_speed, stopping_point
 from fcsitl.vehicle.rotations import euler_zyx_rad, yaw_rad
 
 ACCEPT_RADIUS_M = 1.0  # the estimate must be this close for an RTL leg to count as reached
@@ -66,6 +69,7 @@ class Navigator:
         self._yaw_rad = 0.0
         self._cruise_override_m_s: float | None = None
         self._descent_speed_m_s = 0.0
+        self._descent_acc_m_s2 = 0.0
         self._return_down_m = 0.0
         self._loiter_until_s = math.inf
         self._leg_kind = LegKind.HOLD
@@ -134,6 +138,7 @@ class Navigator:
             estimate.velocity_ned_m_s,
             param(self._params, "MPC_ACC_HOR"),
             self._z_acc(),
+            param(self._params, "MPC_JERK_AUTO"),
         )
         self._ref.target_ned_m = stop if target_ned_m is None else target_ned_m
         if mode == FlightMode.LAND:
@@ -158,7 +163,12 @@ class Navigator:
             self._yaw_rad = leg.yaw_rad
         ref = self._ref
         stop = stopping_point(
-            ref.position_ned_m, ref.velocity_ned_m_s, param(self._params, "MPC_ACC_HOR"), self._z_acc()
+            ref.position_ned_m,
+            ref.velocity_ned_m_s,
+            param(self._params, "MPC_ACC_HOR"),
+            self._z_acc(),
+            param(self._params, "MPC_JERK_AUTO"),
+            ref.acceleration_ned_m_s2,
         )
         if leg.kind == LegKind.HOLD:
             ref.target_ned_m = stop
@@ -209,6 +219,7 @@ class Navigator:
             param(self._params, "MPC_Z_VEL_MAX_DN"),
             param(self._params, "MPC_ACC_HOR"),
             self._z_acc(),
+            param(self._params, "MPC_JERK_AUTO"),
         )
 
     def _setpoint(self, t_s: float) -> TrajectorySetpoint:
@@ -263,6 +274,7 @@ class Navigator:
     def _start_descent(self, estimate: StateEstimate, xy_ned_m: tuple[float, float]) -> None:
         self._ref.target_ned_m = (xy_ned_m[0], xy_ned_m[1], self._ref.position_ned_m[2])
         self._descent_speed_m_s = max(0.0, estimate.velocity_ned_m_s[2])
+        self._descent_acc_m_s2 = 0.0
 
     def _descent_speed_target_m_s(self, estimate: StateEstimate) -> float:
         height_m = self._home_ned_m[2] - estimate.position_ned_m[2]
@@ -280,10 +292,14 @@ class Navigator:
         ref = self._ref
         ref.target_ned_m = (ref.target_ned_m[0], ref.target_ned_m[1], ref.position_ned_m[2])
         self._advance(dt_s, param(self._params, "MPC_Z_VEL_MAX_UP"))
-        wanted = self._descent_speed_target_m_s(estimate)
-        dv_max = param(self._params, "MPC_ACC_DOWN_MAX") * dt_s
-        previous = self._descent_speed_m_s
-        self._descent_speed_m_s = previous + max(-dv_max, min(dv_max, wanted - previous))
+        self._descent_speed_m_s, self._descent_acc_m_s2 = ramp_speed(
+            self._descent_speed_m_s,
+            self._descent_acc_m_s2,
+            self._descent_speed_target_m_s(estimate),
+            param(self._params, "MPC_ACC_DOWN_MAX"),
+            param(self._params, "MPC_JERK_AUTO"),
+            dt_s,
+        )
         (px, py, _), (vx, vy, _), (ax, ay, _) = (
             ref.position_ned_m,
             ref.velocity_ned_m_s,
@@ -293,7 +309,7 @@ class Navigator:
             t_s,
             (px, py, NAN),
             (vx, vy, self._descent_speed_m_s),
-            (ax, ay, (self._descent_speed_m_s - previous) / dt_s),
+            (ax, ay, self._descent_acc_m_s2),
             self._yaw_rad,
         )
 

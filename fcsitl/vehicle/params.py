@@ -26,6 +26,7 @@ VEHICLE_PARAM_DEFAULTS: dict[str, float] = {
     "MPC_ACC_HOR": 3.0,  # m/s^2 horizontal acceleration in auto modes
     "MPC_ACC_UP_MAX": 4.0,  # m/s^2
     "MPC_ACC_DOWN_MAX": 3.0,  # m/s^2
+    "MPC_JERK_AUTO": 4.0,  # m/s^3 jerk limit in auto modes
     "MPC_LAND_SPEED": 0.7,  # m/s final descent
     "MPC_LAND_ALT1": 10.0,  # m above home: below it the descent slows down
     "MPC_LAND_ALT2": 5.0,  # m above home: below it the descent is MPC_LAND_SPEED

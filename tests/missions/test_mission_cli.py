@@ -71,8 +71,13 @@ def test_mission_cli_upload_download_start_clear(tmp_path):
             client.wait("HEARTBEAT", lambda m: m.get_srcComponent() == 1 and m.custom_mode == PX4_HOLD)
             current = client.wait("MISSION_CURRENT", lambda m: m.mission_state == M.MISSION_STATE_NO_MISSION)
             assert current.total in (0, 65535)
-            pos = client.wait("GLOBAL_POSITION_INT")
-            assert math.isclose(pos.relative_alt / 1000.0, 10.0, abs_tol=1.5)
+            # Hold where the clear found it (the lockstep vehicle may have flown on to the 15 m
+            # leg while the CLI started): between the mission's altitudes, and staying there.
+            first = client.wait("GLOBAL_POSITION_INT")
+            later = client.wait("GLOBAL_POSITION_INT", lambda m: m.time_boot_ms >= first.time_boot_ms + 3000)
+            assert 8.5 <= first.relative_alt / 1000.0 <= 16.5
+            assert math.isclose(later.relative_alt / 1000.0, first.relative_alt / 1000.0, abs_tol=0.5)
+            assert math.hypot(later.lat - first.lat, later.lon - first.lon) < 50  # 1e-7 deg: < 0.6 m
         finally:
             client.close()
         empty = fcsitl("mission", "start", *url)

@@ -15,27 +15,16 @@ import pytest
 
 from fcsitl.bench.runner import run_flight
 from fcsitl.control.registry import CONTROLLER_CONFIG_DIR, gains_path_for
-from fcsitl.service.config import ServiceConfig
 from fcsitl.service.flight_script import FlightScript, ScriptAction
-from fcsitl.service.runtime import VehicleRuntime, run_paths
 from fcsitl.vehicle.params import VEHICLE_PARAM_DEFAULTS
 from fcsitl.vehicle.rotations import euler_zyx_rad
 from sim.airframe import load_airframe
 from sim.config_io import ConfigError
 
 from service.harness import RunningVehicle
+from service.inprocess import in_process_runtime
 
 SLOW = CONTROLLER_CONFIG_DIR / "nptsm2-slow-motors.toml"
-
-
-def _runtime(tmp_path: Path, airframe: str, script: FlightScript | None = None) -> VehicleRuntime:
-    config = ServiceConfig.model_validate({
-        "speedup": 0.0, "log_dir": str(tmp_path), "airframe": airframe, "controller": "nptsm2",
-        "zenoh": {"enabled": False},
-        "mavlink": {"gcs_local_port": 0, "api_local_port": 0,
-                    "gcs_remote": "127.0.0.1:9", "api_remote": "127.0.0.1:9"},
-    })
-    return VehicleRuntime(config, run_paths(config), script=script)
 
 
 def test_the_airframe_choice_wins_over_the_controller_default_only_for_its_controllers():
@@ -54,7 +43,7 @@ def test_the_bench_flies_the_airframe_choice_on_its_scenarios():
 
 def test_the_service_flies_the_airframe_choice_and_holds_a_takeoff(tmp_path: Path):
     script = FlightScript([ScriptAction(at_s=1.0, do="arm"), ScriptAction(at_s=1.5, do="takeoff")])
-    rt = _runtime(tmp_path, "awan", script)
+    rt = in_process_runtime(tmp_path, script, airframe="awan", controller="nptsm2")
     max_tilt_deg = 0.0
     try:
         assert rt.gains_path == SLOW and rt.gains_name == "nptsm2-slow-motors"

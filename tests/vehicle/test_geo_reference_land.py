@@ -30,12 +30,14 @@ def test_valid_geodetic() -> None:
     assert not is_valid_geodetic(math.nan, 8.0)
 
 
-def _run_reference(target, seconds=30.0, dt=0.01, v_xy=5.0, up=3.0, down=1.5, a_xy=3.0, a_z=3.0):
+def _run_reference(
+    target, seconds=30.0, dt=0.01, v_xy=5.0, up=3.0, down=1.5, a_xy=3.0, a_z=3.0, jerk=4.0
+):
     ref = SmoothReference((0.0, 0.0, 0.0))
     ref.target_ned_m = target
     history = []
     for _ in range(int(seconds / dt)):
-        ref.step(dt, v_xy, up, down, a_xy, a_z)
+        ref.step(dt, v_xy, up, down, a_xy, a_z, jerk)
         history.append((ref.position_ned_m, ref.velocity_ned_m_s, ref.acceleration_ned_m_s2))
     return ref, history
 
@@ -61,8 +63,10 @@ def test_reference_descends_at_the_down_limit() -> None:
 
 
 def test_stopping_point() -> None:
-    assert stopping_point((0.0, 0.0, -5.0), (4.0, 0.0, 2.0), 2.0, 4.0) == pytest.approx(
-        (4.0, 0.0, -4.5)
+    # braking distance D = v (v/A + A/J)/2 with an acceleration plateau (v >= A^2/J),
+    # D = v sqrt(v/J) without one
+    assert stopping_point((0.0, 0.0, -5.0), (4.0, 0.0, 2.0), 2.0, 4.0, 4.0) == pytest.approx(
+        (4.0 * (4.0 / 2.0 + 2.0 / 4.0) / 2.0, 0.0, -5.0 + 2.0 * math.sqrt(2.0 / 4.0))
     )
 
 

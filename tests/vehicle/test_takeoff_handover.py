@@ -14,13 +14,12 @@ from pathlib import Path
 import pytest
 
 from fcsitl.control.types import TrajectorySetpoint
-from fcsitl.service.config import ServiceConfig
 from fcsitl.service.flight_script import FlightScript, ScriptAction
-from fcsitl.service.runtime import VehicleRuntime, run_paths
 from fcsitl.vehicle.interface import FlightMode
 from fcsitl.vehicle.params import VEHICLE_PARAM_DEFAULTS
 from fcsitl.vehicle.reference import SmoothReference
 from fcsitl.vehicle.rotations import euler_zyx_rad
+from service.inprocess import in_process_runtime, new_setpoints, ticks_until
 
 TAKEOFF_ALT_M = VEHICLE_PARAM_DEFAULTS["MIS_TAKEOFF_ALT"]
 ACC_MAX_M_S2 = max(
@@ -35,26 +34,15 @@ Flight = tuple[list[TrajectorySetpoint], list[tuple[float, float]], float]  # se
 def _fly_takeoff(tmp_path: Path, duration_s: float) -> Flight:
     """Arm at 1 s, take off at 1.5 s; returns the position-loop setpoints, (t s, tilt deg) per
     tick and the sim time of the first HOLD tick after TAKEOFF (s)."""
-    config = ServiceConfig.model_validate({
-        "speedup": 0.0,
-        "log_dir": str(tmp_path),
-        "zenoh": {"enabled": False},
-        "mavlink": {"gcs_local_port": 0, "api_local_port": 0,
-                    "gcs_remote": "127.0.0.1:9", "api_remote": "127.0.0.1:9"},
-    })
     script = FlightScript([ScriptAction(at_s=1.0, do="arm"), ScriptAction(at_s=1.5, do="takeoff")])
-    rt = VehicleRuntime(config, run_paths(config), script=script)
+    rt = in_process_runtime(tmp_path, script)
     setpoints: list[TrajectorySetpoint] = []
     tilts: list[tuple[float, float]] = []
     hold_t_s = math.inf
     took_off = False
     try:
-        while rt.sim_time_s < duration_s:
-            t_s = rt.sim_time_s
-            rt.tick()
-            sp = rt.vehicle.last_setpoint
-            if sp is not None and (not setpoints or sp is not setpoints[-1]):
-                setpoints.append(sp)
+        for t_s in ticks_until(rt, duration_s):
+            new_setpoints(rt, setpoints)
             mode = rt.vehicle.effective_mode()
             took_off = took_off or mode == FlightMode.TAKEOFF
             if took_off and mode == FlightMode.HOLD and not math.isfinite(hold_t_s):
@@ -95,7 +83,7 @@ def test_reference_climb_stops_at_the_target(dt_s: float) -> None:
     ref.target_ned_m = (0.0, 0.0, -TAKEOFF_ALT_M)
     highest_down_m = 0.0
     for _ in range(round(4.0 / dt_s)):
-        ref.step(dt_s, 5.0, 1.5, 1.5, 3.0, 3.0)
+        ref.step(dt_s, 5.0, 1.5, 1.5, 3.0, 3.0, 4.0)
         highest_down_m = min(highest_down_m, ref.position_ned_m[2])
     assert ref.at_target()
     assert highest_down_m >= -TAKEOFF_ALT_M - 1e-4

@@ -96,7 +96,7 @@ def test_takeoff_to_mis_takeoff_alt_then_hold() -> None:
     sim.ctrl.record = True
     assert sim.vehicle.arm(force=False).accepted
     assert sim.vehicle.takeoff(NAN, NAN).accepted
-    sim.run(0.5)
+    sim.run(1.0)
     assert mode(sim) == FlightMode.TAKEOFF
     assert sim.vehicle.snapshot().landed_state == LandedState.TAKEOFF
     sim.run_until(lambda s: mode(s) == FlightMode.HOLD, 10.0)
