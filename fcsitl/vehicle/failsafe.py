@@ -23,6 +23,7 @@ import enum
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from fcsitl.vehicle.events import Severity, StatusEvent
 from fcsitl.vehicle.interface import FlightMode
@@ -89,8 +90,7 @@ _ACTION_NAME = {
 }
 
 
-@dataclass(frozen=True, slots=True)
-class FailsafeFlags:
+class FailsafeFlags(NamedTuple):
     """Failure conditions at one instant (computed by the vehicle from its inputs)."""
 
     armed: bool
@@ -103,8 +103,7 @@ class FailsafeFlags:
     estimate_invalid: bool = False
 
 
-@dataclass(frozen=True, slots=True)
-class FailsafeState:
+class FailsafeState(NamedTuple):
     """What to apply now. delayed_action is the action that follows the current Hold delay."""
 
     action: Action = Action.NONE

@@ -47,7 +47,7 @@ class Stepper:
 
 
 def _asdict(flags: FailsafeFlags) -> dict[str, object]:
-    return {name: getattr(flags, name) for name in flags.__slots__}
+    return flags._asdict()
 
 
 def test_hold_delay_then_action() -> None:
