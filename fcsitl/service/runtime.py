@@ -165,7 +165,11 @@ class VehicleRuntime:
         self.controller = build_controller(self.controller_name, self.model, self.gains_path)
         seq = np.random.SeedSequence(config.plant.seed + 1000 * config.instance)
         plant_rng, sensor_rng, nav_rng = (np.random.default_rng(s) for s in seq.spawn(3))
-        self.plant = Plant(self.airframe, plant_rng, dt_s=config.plant.dt_s, initial=InitialState())
+        # The plant steps each controller tick in equal parts no longer than plant.dt_s.
+        self.tick_dt_s = self.controller.tick_dt_s
+        self.steps_per_tick = max(1, math.ceil(self.tick_dt_s / config.plant.dt_s - 1e-9))
+        self.plant_dt_s = self.tick_dt_s / self.steps_per_tick
+        self.plant = Plant(self.airframe, plant_rng, dt_s=self.plant_dt_s, initial=InitialState())
         self.sensors = SensorSuite(self.plant, sensors_config(config), sensor_rng)
         self.navigator = NoisyTruthNavigator(navigator_noise(config), nav_rng)
         self.monitor = SensorMonitor()
@@ -217,9 +221,6 @@ class VehicleRuntime:
                 m.event_position_threshold_m, m.event_velocity_threshold_m_s, m.event_keepalive_s))
         self.signals = SignalLog(paths.signals, wall_clock=wall_clock, decimation=2)  # 125 Hz rows
         self.pacer = Pacer(config.speedup)
-        self.tick_dt_s = self.controller.tick_dt_s
-        self.steps_per_tick = max(1, round(self.tick_dt_s / config.plant.dt_s))
-        self.tick_dt_s = self.steps_per_tick * config.plant.dt_s
         self.ticks = 0
         self._last_hb_wall: float | None = None
         self._last_hb_sim: float | None = None
@@ -318,7 +319,7 @@ class VehicleRuntime:
                 sp.position_ned_m if (sp := self.vehicle.last_setpoint) is not None else NAN3,
                 self.controller.applied(), command, self.controller.internals(),
             )
-        if self.telemetry is not None:
+        if self.telemetry is not None and t >= self.telemetry.next_due_s:
             self.telemetry.on_tick(t, truth)
         self.ticks += 1
 

@@ -1,8 +1,7 @@
 """Publish one vehicle's telemetry keys on sim time and answer its queryables.
 
-Called once per control tick (`on_tick`) from the control loop. Cost per tick when nothing is
-due: one comparison with the schedule's earliest due time, and every 20 ms of sim time two
-cheap change signatures. Per published sample: build the payload document
+Called from the control loop at the ticks where something is due (`next_due_s`: the next
+periodic key or the next look, every 20 ms of sim time, at two cheap change signatures). Per published sample: build the payload document
 (fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
 put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
 the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
@@ -91,6 +90,7 @@ class TelemetryPublisher:
         self._status_signature: tuple | None = None
         self._faults_signature: tuple | None = None
         self._next_change_check_s = -math.inf
+        self.next_due_s = -math.inf  # sim time (s) before which on_tick has nothing to do
         self._queryables = [
             session.declare_queryable(f"{prefix}/params", self._on_params),
             session.declare_queryable(f"{prefix}/info", self._on_info),
@@ -118,6 +118,7 @@ class TelemetryPublisher:
                     due.append("faults")
         for key in due:
             self._publish(key, t_s, truth)
+        self.next_due_s = min(self._schedule.earliest_s, self._next_change_check_s) - 1e-9
         self.stats.busy_s += time.perf_counter() - start
 
     def _status_now(self) -> tuple:

@@ -28,7 +28,9 @@ def test_mission_cli_upload_download_start_clear(tmp_path):
     wpl = EXAMPLE.with_suffix(".waypoints")
     bad = tmp_path / "bad.waypoints"
     bad.write_text(wpl.read_text().replace("\t10.00000000\t1\n", "\t-30.00000000\t1\n", 1))
-    with RunningVehicle(tmp_path) as vehicle:
+    # Speedup 5, not lockstep: the `mission clear` CLI takes ~1 s of wall time to start, in which
+    # a lockstep vehicle would fly the whole mission (and its RTL) before the clear arrives.
+    with RunningVehicle(tmp_path, "--speedup", "5", lockstep=False) as vehicle:
         url = ["--connect", f"udpout:127.0.0.1:{vehicle.gcs_port}"]
         up = fcsitl("mission", "upload", str(EXAMPLE), *url)
         assert up.returncode == 0 and up.stdout.strip() == f"uploaded 6 items from {EXAMPLE}", up.stderr
@@ -71,8 +73,8 @@ def test_mission_cli_upload_download_start_clear(tmp_path):
             client.wait("HEARTBEAT", lambda m: m.get_srcComponent() == 1 and m.custom_mode == PX4_HOLD)
             current = client.wait("MISSION_CURRENT", lambda m: m.mission_state == M.MISSION_STATE_NO_MISSION)
             assert current.total in (0, 65535)
-            # Hold where the clear found it (the lockstep vehicle may have flown on to the 15 m
-            # leg while the CLI started): between the mission's altitudes, and staying there.
+            # Hold where the clear found it (the vehicle flies on while the CLI starts): between
+            # the mission's altitudes, and staying there.
             first = client.wait("GLOBAL_POSITION_INT")
             later = client.wait("GLOBAL_POSITION_INT", lambda m: m.time_boot_ms >= first.time_boot_ms + 3000)
             assert 8.5 <= first.relative_alt / 1000.0 <= 16.5
