@@ -4,11 +4,15 @@
 1. loop_overhead_pct: one vehicle flies a scripted hover in lockstep (arm at 0.5 s, takeoff at
    1 s, --flight-s of sim time) in this process with the default publication rates;
    overhead = wall time inside TelemetryPublisher.on_tick / wall time of the whole loop
-   (conservative: it includes building the vehicle snapshot, which the MAVLink streams would
-   otherwise build). Target < 5 %.
+   (it includes building the vehicle snapshot, which the MAVLink streams share when due on
+   the same tick). Target < 5 %.
 2. zenoh_msgs_per_s: a tight loop builds, serialises and puts `state` payloads
    (the publisher's own path) for --burst-s seconds. Rate = received / wall seconds.
-Both count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
+3. loop_slowdown_pct: the whole cost, (wall with Zenoh - wall without) / wall with, over
+   --repeats alternated pairs of the same hover: on_tick's time plus what it does not see (the
+   sender thread's puts under the GIL, Zenoh's own threads, the subscriber process sharing
+   the machine's cores).
+All count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
 as a real client would: a subscriber in the same process would compete for the GIL.
 Prints a summary, or one JSON object with --json.
 """
@@ -18,6 +22,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -91,6 +96,18 @@ def _wait_route(publisher: zenoh.Publisher, timeout_s: float = 5.0) -> None:
         time.sleep(0.01)
 
 
+def flight_without_zenoh(seconds: float) -> float:
+    """Wall seconds of the same lockstep hover with Zenoh off."""
+    with tempfile.TemporaryDirectory() as tmp:
+        config = ServiceConfig.model_validate({**_config(tmp).model_dump(), "zenoh": {"enabled": False}})
+        script = FlightScript([ScriptAction(at_s=0.5, do="arm"), ScriptAction(at_s=1.0, do="takeoff")],
+                              report=lambda _: None)
+        runtime = VehicleRuntime(config, run_paths(config), script=script)
+        start = time.perf_counter()
+        asyncio.run(runtime.run(asyncio.Event(), duration_s=seconds))
+        return time.perf_counter() - start
+
+
 def flight(seconds: float) -> tuple[dict, VehicleSnapshot]:
     """Publisher share of the control loop's wall time during a lockstep hover."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -138,11 +155,24 @@ def burst(seconds: float, snapshot: VehicleSnapshot) -> dict:
             "build_and_put_us": elapsed / sent * 1e6}
 
 
+def slowdown(seconds: float, repeats: int) -> dict:
+    """Whole-loop cost of Zenoh: median wall time of the hover with Zenoh on (publishing to a
+    subscriber process) and off, alternated `repeats` times."""
+    on, off = [], []
+    for _ in range(repeats):
+        off.append(flight_without_zenoh(seconds))
+        on.append(flight(seconds)[0]["flight_wall_s"])
+    wall_on, wall_off = statistics.median(on), statistics.median(off)
+    return {"loop_slowdown_pct": 100.0 * (wall_on - wall_off) / wall_on,
+            "wall_zenoh_on_s": wall_on, "wall_zenoh_off_s": wall_off}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--burst-s", type=float, default=2.0, help="wall seconds of the burst")
     parser.add_argument("--flight-s", type=float, default=20.0, help="sim seconds of the flight")
+    parser.add_argument("--repeats", type=int, default=3, help="on/off flight pairs for loop_slowdown_pct")
     parser.add_argument("--count-subscriber", nargs=3, metavar=("ENDPOINT", "EXPR", "IDLE_S"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -151,7 +181,7 @@ def main() -> None:
         count_samples(endpoint, expression, float(idle_s))
         return
     flown, snapshot = flight(args.flight_s)
-    result = {**burst(args.burst_s, snapshot), **flown}
+    result = {**burst(args.burst_s, snapshot), **flown, **slowdown(args.flight_s, args.repeats)}
     if args.json:
         print(json.dumps(result))
         return
