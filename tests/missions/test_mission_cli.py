@@ -73,9 +73,10 @@ def test_mission_cli_upload_download_start_clear(tmp_path):
             client.wait("HEARTBEAT", lambda m: m.get_srcComponent() == 1 and m.custom_mode == PX4_HOLD)
             current = client.wait("MISSION_CURRENT", lambda m: m.mission_state == M.MISSION_STATE_NO_MISSION)
             assert current.total in (0, 65535)
-            # Hold where the clear found it (the vehicle flies on while the CLI starts): between
-            # the mission's altitudes, and staying there.
-            first = client.wait("GLOBAL_POSITION_INT")
+            # Hold where the clear found it (the vehicle flies on while the CLI starts): brake
+            # (3 s), then stay there, between the mission's altitudes.
+            at_hold = client.wait("GLOBAL_POSITION_INT")
+            first = client.wait("GLOBAL_POSITION_INT", lambda m: m.time_boot_ms >= at_hold.time_boot_ms + 3000)
             later = client.wait("GLOBAL_POSITION_INT", lambda m: m.time_boot_ms >= first.time_boot_ms + 3000)
             assert 8.5 <= first.relative_alt / 1000.0 <= 16.5
             assert math.isclose(later.relative_alt / 1000.0, first.relative_alt / 1000.0, abs_tol=0.5)
