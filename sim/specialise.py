@@ -8,7 +8,10 @@ tables of numbers unrolled (their loop variables become literals too), and then 
 `x*0 -> 0`, `x*1 -> x`, `x+0 -> x`, `x-0 -> x`, `0-x -> -x`, `if None is not None:` -> (gone),
 then drops the statements
 left without effect (`x = x`, and unpacking into names never read). Calls of other closures
-(free variables bound to Python functions) in statements `target = g(args)` are inlined:
+(free variables bound to Python functions of the same module) in statements
+`target = g(args)`, with names, constants or tuples of them as arguments, are inlined when
+nothing else uses g and neither function opens a scope of its own (lambda, comprehension,
+walrus); any other call is left as it is.
 g is folded the same way, its locals renamed, its parameters replaced by the argument
 expressions and its final `return` assigned to the target, element by element where both are
 tuples, so a chain of stages (an RK4 step) becomes one straight-line function with no calls
@@ -283,11 +286,54 @@ def _inline_calls(function: ast.FunctionDef, callees: dict[str, Callable[..., An
     function.body = body
 
 
+_SCOPED = (ast.Lambda, ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp, ast.NamedExpr,
+           ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
+
+
+def _pure_argument(node: ast.expr) -> bool:
+    """A name, a constant or a tuple of those: safe to copy into every use."""
+    if isinstance(node, ast.Tuple):
+        return all(_pure_argument(e) for e in node.elts)
+    return isinstance(node, ast.Name | ast.Constant)
+
+
+def _inlinable(function: ast.FunctionDef, name: str, closure: Callable[..., Any], globals_: dict) -> bool:
+    """True when every use of `name` in `function` is a top-level `target = name(pure args)` and
+    the closure is straight-line code of the same module, without scopes of its own, whose
+    free names the caller does not store (anything else stays an ordinary call)."""
+    uses = [n for n in ast.walk(function) if isinstance(n, ast.Name) and n.id == name]
+    calls = [stmt.value for stmt in function.body
+             if isinstance(stmt, ast.Assign) and len(stmt.targets) == 1
+             and isinstance(stmt.value, ast.Call) and isinstance(stmt.value.func, ast.Name)
+             and stmt.value.func.id == name]
+    if len(uses) != len(calls) or not calls or closure.__globals__ is not globals_:
+        return False
+    if any(c.keywords or not all(_pure_argument(a) for a in c.args) for c in calls):
+        return False
+    callee, _ = _fold_closure(closure)
+    a = callee.args
+    if a.vararg or a.kwarg or a.kwonlyargs or a.posonlyargs or a.defaults:
+        return False
+    if any(isinstance(n, _SCOPED) for stmt in callee.body for n in ast.walk(stmt)):
+        return False
+    callee_names = {n.id for n in ast.walk(callee) if isinstance(n, ast.Name)}
+    callee_local = {n.id for n in ast.walk(callee) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    free = callee_names - callee_local - {arg.arg for arg in a.args}
+    caller_stored = {n.id for n in ast.walk(function) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    caller_stored |= {arg.arg for arg in function.args.args}
+    return not (free & caller_stored)
+
+
 def specialise(fn: Callable[..., Any]) -> Callable[..., Any]:
     """Return a re-compiled copy of the closure `fn` with its float constants folded in and
-    its calls of other closures inlined (module docstring)."""
+    its calls of other closures inlined where that is safe (module docstring, `_inlinable`)."""
     function, others = _fold_closure(fn)
-    callees = {name: f for name, f in others.items() if inspect.isfunction(f) and f.__closure__}
+    scoped = any(isinstance(n, _SCOPED) for stmt in function.body for n in ast.walk(stmt))
+    callees = {
+        name: f for name, f in others.items()
+        if inspect.isfunction(f) and f.__closure__ and not scoped
+        and _inlinable(function, name, f, fn.__globals__)
+    }
     namespace: dict[str, Any] = dict(fn.__globals__)
     namespace.update({k: v for k, v in others.items() if k not in callees})
     _inline_calls(function, callees, namespace)

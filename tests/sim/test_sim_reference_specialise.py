@@ -107,3 +107,45 @@ def test_inlining_keeps_values_read_after_the_source_of_a_copy_is_reassigned():
     assert "inner" not in folded.__code__.co_names
     for v, w in ((1.0, 2.0), (-3.5, 0.25)):
         assert folded(v, w) == outer(v, w)
+
+
+def _closures():
+    """Callers whose calls must stay calls: inside an expression, with a free name the caller
+    also binds, with an argument that has side effects, inside a comprehension."""
+    offset = 2.0
+    shift = 5.0
+
+    def triple(x):
+        return x * 3.0
+
+    def shifted(x):
+        return x + shift
+
+    def double(x):
+        return x + x
+
+    def in_expression(x):
+        return triple(x) + offset
+
+    def captures(x):
+        shift = x  # the caller's own shift, not the one shifted() reads
+        y = shifted(x)
+        return y + shift
+
+    def side_effect(values):
+        y = double(values.pop())
+        return y
+
+    def comprehension(x):
+        y = triple(x)
+        return sum([v for v in (y, x)])
+
+    return in_expression, captures, side_effect, comprehension
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_calls_that_cannot_be_inlined_safely_stay_calls(index):
+    plain = _closures()[index]
+    folded = specialise(plain)
+    make_args = (lambda: (3.0,), lambda: (1.0,), lambda: ([1.0, 2.0, 3.0],), lambda: (2.0,))[index]
+    assert folded(*make_args()) == plain(*make_args())
