@@ -165,7 +165,7 @@ class MavlinkEndpoint:
     def on_tick(self, sim_time_s: float) -> None:
         """Emit the streams due at `sim_time_s` (cheap when none is due)."""
         self._sim_time_s = sim_time_s
-        self._missions.on_tick(sim_time_s)
+        self._missions.on_tick()
         wall = None
         snapshot = None
         cache: dict[int, list] = {}

@@ -35,7 +35,6 @@ from fcsitl.vehicle.interface import FlightMode, MavResult, MissionItem, Vehicle
 M = mavlink
 RETRY_S = 0.25  # PX4 MAVLINK_MISSION_RETRY_TIMEOUT_DEFAULT
 TIMEOUT_S = 5.0  # PX4 MAVLINK_MISSION_PROTOCOL_TIMEOUT_DEFAULT
-PROGRESS_CHECK_PERIOD_S = 0.02  # sim time between looks at the mission progress
 MAX_ITEMS = 1000
 MISSION = M.MAV_MISSION_TYPE_MISSION
 
@@ -80,7 +79,6 @@ class MissionProtocol:
         self._upload: _Upload | None = None
         self._reached_count = 0
         self._last_current: tuple[int, int, int] | None = None
-        self._next_progress_check_s = -math.inf
 
     @property
     def stored(self) -> tuple[WireItem, ...]:
@@ -103,9 +101,9 @@ class MissionProtocol:
         commands.register(M.MAV_CMD_MISSION_START, self._cmd_mission_start, state_changing=True)
 
     # -- per tick ------------------------------------------------------------------------
-    def on_tick(self, sim_time_s: float) -> None:
-        """Re-request / abandon a stalled upload; report progress changes (looked at every
-        PROGRESS_CHECK_PERIOD_S of sim time: the mission advances at the supervisory rate)."""
+    def on_tick(self) -> None:
+        """Re-request / abandon a stalled upload; report progress changes (every tick, so that
+        each MISSION_ITEM_REACHED goes out)."""
         upload = self._upload
         if upload is not None:
             now = self._wall()
@@ -113,9 +111,6 @@ class MissionProtocol:
                 self._end_upload(M.MAV_MISSION_ERROR, "Mission upload timed out, mission unchanged")
             elif now - upload.request_wall_s >= RETRY_S:
                 self._request_next(upload, now)
-        if sim_time_s < self._next_progress_check_s:
-            return
-        self._next_progress_check_s = sim_time_s + PROGRESS_CHECK_PERIOD_S
         progress = self._host.vehicle.mission_progress()
         if progress.reached_count != self._reached_count:
             self._reached_count = progress.reached_count

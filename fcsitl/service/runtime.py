@@ -319,7 +319,7 @@ class VehicleRuntime:
                 sp.position_ned_m if (sp := self.vehicle.last_setpoint) is not None else NAN3,
                 self.controller.applied(), command, self.controller.internals(),
             )
-        if self.telemetry is not None and t >= self.telemetry.next_due_s:
+        if self.telemetry is not None and self.telemetry.wants_tick(t):
             self.telemetry.on_tick(t, truth)
         self.ticks += 1
 

@@ -200,13 +200,24 @@ def _along_cross_step(
 class SmoothReference:
     """Reference state (position, velocity, acceleration in NED) driven toward a target."""
 
-    __slots__ = ("position_ned_m", "velocity_ned_m_s", "acceleration_ned_m_s2", "target_ned_m")
+    __slots__ = ("position_ned_m", "velocity_ned_m_s", "acceleration_ned_m_s2", "_target_ned_m")
 
     def __init__(self, position_ned_m: Vec3, velocity_ned_m_s: Vec3 = (0.0, 0.0, 0.0)) -> None:
         self.position_ned_m: Vec3 = position_ned_m
         self.velocity_ned_m_s: Vec3 = velocity_ned_m_s
         self.acceleration_ned_m_s2: Vec3 = (0.0, 0.0, 0.0)
-        self.target_ned_m: Vec3 = position_ned_m
+        self.target_ned_m = position_ned_m
+
+    @property
+    def target_ned_m(self) -> Vec3:
+        """The point (m NED) the reference moves to and comes to rest at."""
+        return self._target_ned_m
+
+    @target_ned_m.setter
+    def target_ned_m(self, target: Vec3) -> None:
+        if not math.isfinite(sum(target)):
+            raise ValueError(f"reference target must be finite, got {target}")
+        self._target_ned_m = target
 
     def step(
         self,

@@ -1,7 +1,7 @@
 """Publish one vehicle's telemetry keys on sim time and answer its queryables.
 
-Called from the control loop at the ticks where something is due (`next_due_s`: the next
-periodic key or the next look, every 20 ms of sim time, at two cheap change signatures). Per published sample: build the payload document
+Called from the control loop at the ticks where something is due (`wants_tick`: a periodic
+key, the status look every 20 ms of sim time, a fault edge or a change of the fault set). Per published sample: build the payload document
 (fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
 put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
 the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
@@ -40,7 +40,7 @@ from sim.types import TruthState
 logger = logging.getLogger(__name__)
 JSON = zenoh.Encoding.APPLICATION_JSON
 KEYS = ("state", "status", "control", "observer", "faults", "truth")
-CHANGE_CHECK_PERIOD_S = 0.02  # status/faults change detection period (sim s): 20 ms latency at most
+CHANGE_CHECK_PERIOD_S = 0.02  # status change detection period (sim s): the supervisory logic's 50 Hz
 
 
 class TelemetrySource(Protocol):
@@ -91,6 +91,8 @@ class TelemetryPublisher:
         self._faults_signature: tuple | None = None
         self._next_change_check_s = -math.inf
         self.next_due_s = -math.inf  # sim time (s) before which on_tick has nothing to do
+        self._faults_version = -1
+        self._next_fault_edge_s = -math.inf
         self._queryables = [
             session.declare_queryable(f"{prefix}/params", self._on_params),
             session.declare_queryable(f"{prefix}/info", self._on_info),
@@ -98,9 +100,15 @@ class TelemetryPublisher:
         ]
 
     # -- per tick ------------------------------------------------------------------------------
+    def wants_tick(self, t_s: float) -> bool:
+        """True when `on_tick` has work at sim time `t_s`: a periodic key, the status look, a
+        fault edge, or a fault added or removed since the last look."""
+        return t_s >= self.next_due_s or self._source.plant.faults.version != self._faults_version
+
     def on_tick(self, t_s: float, truth: TruthState) -> None:
-        """Publish the keys due at sim time `t_s`; status/faults also when they changed (looked
-        at every CHANGE_CHECK_PERIOD_S of sim time)."""
+        """Publish the keys due at sim time `t_s`; status when it changed (looked at every
+        CHANGE_CHECK_PERIOD_S of sim time) and faults when they changed (at the tick of each
+        fault edge and of each change to the fault set)."""
         start = time.perf_counter()
         self.t_s = t_s
         due = self._schedule.due(t_s)
@@ -111,6 +119,13 @@ class TelemetryPublisher:
                 self._status_signature = status_sig
                 if "status" not in due:
                     due.append("status")
+        faults = self._source.plant.faults
+        if faults.version != self._faults_version or t_s + 1e-9 >= self._next_fault_edge_s:
+            self._faults_version = faults.version
+            self._next_fault_edge_s = min(
+                (edge for _, f in faults.items() for edge in (f.start_s, f.end_s) if edge > t_s + 1e-9),
+                default=math.inf,
+            )
             faults_sig = self._faults_now(t_s)
             if faults_sig != self._faults_signature:
                 self._faults_signature = faults_sig
@@ -118,7 +133,8 @@ class TelemetryPublisher:
                     due.append("faults")
         for key in due:
             self._publish(key, t_s, truth)
-        self.next_due_s = min(self._schedule.earliest_s, self._next_change_check_s) - 1e-9
+        self.next_due_s = min(self._schedule.earliest_s, self._next_change_check_s,
+                              self._next_fault_edge_s) - 1e-9
         self.stats.busy_s += time.perf_counter() - start
 
     def _status_now(self) -> tuple:

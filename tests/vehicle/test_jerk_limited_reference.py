@@ -211,3 +211,12 @@ def test_short_reposition_stays_below_15_deg_tilt(tmp_path: Path) -> None:
     ], 11.0)
     assert max(tilt for t, tilt, _ in samples if t >= goto_s) < 15.0
     assert math.dist(samples[-1][2], (-0.5, 0.0, -2.5)) < 0.2
+
+
+def test_a_non_finite_target_is_refused_and_the_reference_keeps_its_target() -> None:
+    ref = SmoothReference((0.0, 0.0, -2.0))
+    ref.target_ned_m = (1.0, 0.0, -2.0)
+    for bad in ((math.nan, 0.0, -2.0), (0.0, 0.0, math.inf)):
+        with pytest.raises(ValueError, match="finite"):
+            ref.target_ned_m = bad
+    assert ref.target_ned_m == (1.0, 0.0, -2.0)
