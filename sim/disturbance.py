@@ -120,6 +120,12 @@ class Wind(StrictModel):
     turbulence: Turbulence | None = None
 
 
+def _evaluator(profile) -> Callable[[float], float]:
+    """The cheapest callable giving profile.value_at(t): a sinusoid's bound evaluator."""
+    evaluator = getattr(profile, "evaluator", None)
+    return evaluator() if evaluator is not None else profile.value_at
+
+
 class DisturbanceField:
     """Sum of disturbances, as world force (N) and body torque (N m) at time t."""
 
@@ -143,16 +149,16 @@ class DisturbanceField:
                 scale = 1.0 if d.channel == "force_ned_N" else self._mass_kg
                 for terms, axis in zip(force, axes):
                     if axis is not None:
-                        terms.append((scale, axis.value_at))
+                        terms.append((scale, _evaluator(axis)))
             elif d.channel == "torque_frd_Nm":
                 for terms, axis in zip(torque, axes):
                     if axis is not None:
-                        terms.append((1.0, axis.value_at))
+                        terms.append((1.0, _evaluator(axis)))
             else:  # angular acceleration (rad/s^2, FRD): torque = I a, column by column
                 for column, axis in enumerate(axes):
                     if axis is not None:
                         for row in range(3):
-                            torque[row].append((inertia[row][column], axis.value_at))
+                            torque[row].append((inertia[row][column], _evaluator(axis)))
         self._force = tuple(tuple(terms) for terms in force)
         self._torque = tuple(tuple(terms) for terms in torque)
 

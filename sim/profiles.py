@@ -13,7 +13,9 @@ Every expression is a function of absolute scenario time t (s), as seed 001 writ
 from __future__ import annotations
 
 import bisect
+import functools
 import math
+from collections.abc import Callable
 from typing import Annotated, Literal, Union
 
 import pydantic
@@ -74,6 +76,12 @@ class Ramp(StrictModel):
         return 0.0
 
 
+def _sinusoid_value(offset: float, amplitude: float, omega_rad_s: float, phase_rad: float,
+                    t: float, sin: Callable[[float], float] = math.sin) -> float:
+    """offset + amplitude sin(omega_rad_s t + phase_rad)."""
+    return offset + amplitude * sin(omega_rad_s * t + phase_rad)
+
+
 class Sinusoid(StrictModel):
     """v(t) = offset + amplitude sin(omega_rad_s t + phase_rad)."""
 
@@ -84,7 +92,12 @@ class Sinusoid(StrictModel):
     offset: float = 0.0
 
     def value_at(self, t: float) -> float:
-        return self.offset + self.amplitude * math.sin(self.omega_rad_s * t + self.phase_rad)
+        return _sinusoid_value(self.offset, self.amplitude, self.omega_rad_s, self.phase_rad, t)
+
+    def evaluator(self) -> Callable[[float], float]:
+        """t -> value_at(t) with the parameters bound once (cheaper per call, same numbers)."""
+        return functools.partial(_sinusoid_value, self.offset, self.amplitude, self.omega_rad_s,
+                                 self.phase_rad)
 
     def rate_at(self, t: float) -> float:
         w = self.omega_rad_s
