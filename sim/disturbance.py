@@ -133,8 +133,7 @@ class DisturbanceField:
         self._mass_kg = mass_kg
         self._inertia = inertia
         self.disturbances: list[Disturbance] = []
-        self._force: list[tuple] = []
-        self._torque: list[tuple] = []
+        self._terms: tuple[tuple[tuple[float, Callable[[float], float]], ...], ...] = ()
         self.set(disturbances)
 
     def set(self, disturbances: list[Disturbance]) -> None:
@@ -159,8 +158,7 @@ class DisturbanceField:
                     if axis is not None:
                         for row in range(3):
                             torque[row].append((inertia[row][column], _evaluator(axis)))
-        self._force = tuple(tuple(terms) for terms in force)
-        self._torque = tuple(tuple(terms) for terms in torque)
+        self._terms = tuple(tuple(terms) for terms in (*force, *torque))
 
     @property
     def empty(self) -> bool:
@@ -169,20 +167,13 @@ class DisturbanceField:
 
     def evaluate(self, t_s: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """(force_ned_N, torque_frd_Nm) at t: per axis, the sum of scale x profile(t)."""
-        (fx_terms, fy_terms, fz_terms), (tx_terms, ty_terms, tz_terms) = self._force, self._torque
-        fx = fy = fz = tx = ty = tz = 0.0
-        for scale, value_at in fx_terms:
-            fx += scale * value_at(t_s)
-        for scale, value_at in fy_terms:
-            fy += scale * value_at(t_s)
-        for scale, value_at in fz_terms:
-            fz += scale * value_at(t_s)
-        for scale, value_at in tx_terms:
-            tx += scale * value_at(t_s)
-        for scale, value_at in ty_terms:
-            ty += scale * value_at(t_s)
-        for scale, value_at in tz_terms:
-            tz += scale * value_at(t_s)
+        sums = []
+        for terms in self._terms:  # force x, y, z, then torque x, y, z
+            total = 0.0
+            for scale, value_at in terms:
+                total += scale * value_at(t_s)
+            sums.append(total)
+        fx, fy, fz, tx, ty, tz = sums
         return (fx, fy, fz), (tx, ty, tz)
 
 

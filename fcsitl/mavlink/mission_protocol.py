@@ -128,9 +128,7 @@ class MissionProtocol:
     # -- upload --------------------------------------------------------------------------
     def _on_count(self, link: UdpLink, msg: mavlink.MAVLink_message, address: Address) -> None:
         system, component = msg.get_srcSystem(), msg.get_srcComponent()
-        if msg.mission_type != MISSION:
-            self._refuse(link, address, system, component, M.MAV_MISSION_UNSUPPORTED,
-                         f"Mission type {msg.mission_type} not supported (fence/rally)", msg.mission_type)
+        if self._refused_type(link, msg, address):
             return
         upload = self._upload
         if upload is not None and (upload.system, upload.component) != (system, component):
@@ -202,6 +200,15 @@ class MissionProtocol:
             self._host.statustext(M.MAV_SEVERITY_WARNING, reason)
             upload.link.counters.rx_rejected += 1
 
+    def _refused_type(self, link: UdpLink, msg: mavlink.MAVLink_message, address: Address) -> bool:
+        """Refuse (and say True) a fence or rally message: only missions are kept."""
+        if msg.mission_type == MISSION:
+            return False
+        self._refuse(link, address, msg.get_srcSystem(), msg.get_srcComponent(),
+                     M.MAV_MISSION_UNSUPPORTED,
+                     f"Mission type {msg.mission_type} not supported (fence/rally)", msg.mission_type)
+        return True
+
     def _refuse(self, link: UdpLink, address: Address, system: int, component: int, result: int,
                 reason: str, mission_type: int = MISSION) -> None:
         link.send(_ack(system, component, result, mission_type), address)
@@ -211,17 +218,13 @@ class MissionProtocol:
     # -- download ------------------------------------------------------------------------
     def _on_request_list(self, link: UdpLink, msg: mavlink.MAVLink_message, address: Address) -> None:
         system, component = msg.get_srcSystem(), msg.get_srcComponent()
-        if msg.mission_type != MISSION:
-            self._refuse(link, address, system, component, M.MAV_MISSION_UNSUPPORTED,
-                         f"Mission type {msg.mission_type} not supported (fence/rally)", msg.mission_type)
+        if self._refused_type(link, msg, address):
             return
         link.send(M.MAVLink_mission_count_message(system, component, len(self._stored), MISSION), address)
 
     def _on_request(self, link: UdpLink, msg: mavlink.MAVLink_message, address: Address) -> None:
         system, component = msg.get_srcSystem(), msg.get_srcComponent()
-        if msg.mission_type != MISSION:
-            self._refuse(link, address, system, component, M.MAV_MISSION_UNSUPPORTED,
-                         f"Mission type {msg.mission_type} not supported (fence/rally)", msg.mission_type)
+        if self._refused_type(link, msg, address):
             return
         if not 0 <= msg.seq < len(self._stored):
             self._refuse(link, address, system, component, M.MAV_MISSION_INVALID_SEQUENCE,

@@ -70,11 +70,11 @@ class Pacer:
         return not self.lockstep or self._clock() >= self._next_yield_s
 
     async def wait_for(self, sim_t_s: float) -> None:
-        """Return when the tick for `sim_t_s` is due; record its lateness."""
-        if self.lockstep:
-            if self.must_wait():
-                await asyncio.sleep(0)
-                self._next_yield_s = self._clock() + self.LOCKSTEP_YIELD_S
+        """Return when the tick for `sim_t_s` is due (call it when `must_wait()`); record its
+        lateness. In lockstep: one yield to the event loop."""
+        if self.lockstep:  # the caller asked must_wait() first
+            await asyncio.sleep(0)
+            self._next_yield_s = self._clock() + self.LOCKSTEP_YIELD_S
             return
         due = self.deadline(sim_t_s)
         remaining = due - self._clock()
