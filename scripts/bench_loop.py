@@ -33,18 +33,13 @@ def closed_loop_rtf(scenario_name: str, controller_name: str, duration_s: float)
     reference = scenario.reference
 
     def estimate_now() -> StateEstimate:
-        n = navigator.estimate(plant.truth)
-        return StateEstimate(n.t_s, n.position_ned_m, n.velocity_ned_m_s, n.quaternion_wxyz,
-                             n.angular_velocity_frd_rad_s)
+        return StateEstimate._make(navigator.estimate(plant.truth))  # same fields, same order
 
     controller.reset(estimate_now())
     start = time.perf_counter()
     for k in range(n_ticks):
-        t = k * tick_dt
-        r = reference.at(t)
-        sp = TrajectorySetpoint(t, r.position_ned_m, r.velocity_ned_m_s, r.acceleration_ned_m_s2,
-                                r.yaw_rad, r.yaw_rate_rad_s)
-        plant.step_many(controller.update(estimate_now(), sp), steps)
+        setpoint = TrajectorySetpoint._make(reference.at(k * tick_dt))  # same fields, same order
+        plant.step_many(controller.update(estimate_now(), setpoint), steps)
     wall = time.perf_counter() - start
     sim = n_ticks * tick_dt
     return {

@@ -133,7 +133,7 @@ class DisturbanceField:
         self._mass_kg = mass_kg
         self._inertia = inertia
         self.disturbances: list[Disturbance] = []
-        self._terms: tuple[tuple[tuple[float, Callable[[float], float]], ...], ...] = ()
+        self._terms: tuple[tuple[int, float, Callable[[float], float]], ...] = ()  # (axis, scale, f)
         self.set(disturbances)
 
     def set(self, disturbances: list[Disturbance]) -> None:
@@ -158,7 +158,11 @@ class DisturbanceField:
                     if axis is not None:
                         for row in range(3):
                             torque[row].append((inertia[row][column], _evaluator(axis)))
-        self._terms = tuple(tuple(terms) for terms in (*force, *torque))
+        self._terms = tuple(
+            (axis, scale, value_at)
+            for axis, terms in enumerate((*force, *torque))
+            for scale, value_at in terms
+        )
 
     @property
     def empty(self) -> bool:
@@ -167,18 +171,19 @@ class DisturbanceField:
 
     def evaluate(self, t_s: float) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """(force_ned_N, torque_frd_Nm) at t: per axis, the sum of scale x profile(t)."""
-        sums = []
-        for terms in self._terms:  # force x, y, z, then torque x, y, z
-            total = 0.0
-            for scale, value_at in terms:
-                total += scale * value_at(t_s)
-            sums.append(total)
+        sums = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # force x, y, z, then torque x, y, z
+        for axis, scale, value_at in self._terms:
+            sums[axis] += scale * value_at(t_s)
         fx, fy, fz, tx, ty, tz = sums
         return (fx, fy, fz), (tx, ty, tz)
 
 
 class GustState:
-    """Seeded turbulence per NED axis, advanced once per plant step (module docstring)."""
+    """Seeded turbulence per NED axis, advanced once per plant step (module docstring).
+
+    The recursion runs a block of steps at a time over one draw of noise (the same numbers,
+    in the same order, as one step at a time); `step()` hands out the block's values.
+    """
 
     _BLOCK = 4096
 
@@ -190,18 +195,29 @@ class GustState:
         # Start in the stationary distribution so statistics hold from t = 0.
         n = rng.standard_normal(3)
         self.gust_ned_m_s = tuple(float(s * v) for s, v in zip(turbulence.sigma_ned_m_s, n))
-        self._noise: list[list[float]] = []
-        self._index = self._BLOCK
+        self._block: list[tuple[float, float, float]] = []
+        self._index = 0
+
+    def _refill(self) -> None:
+        """The next _BLOCK gust values: g <- a g + gain n per axis, from the last value."""
+        noise = self._rng.standard_normal((self._BLOCK, 3)).T.tolist()
+        a = self._a
+        axes = []
+        for g, k, column in zip(self.gust_ned_m_s, self._gain, noise):
+            values = []
+            for n in column:
+                g = a * g + k * n
+                values.append(g)
+            axes.append(values)
+        self._block = list(zip(*axes))
+        self._index = 0
 
     def step(self) -> tuple[float, float, float]:
         """Advance one step; returns the gust velocity NED (m/s)."""
-        if self._index >= self._BLOCK:
-            self._noise = self._rng.standard_normal((self._BLOCK, 3)).tolist()
-            self._index = 0
-        nx, ny, nz = self._noise[self._index]
-        self._index += 1
-        a = self._a
-        gx, gy, gz = self.gust_ned_m_s
-        kx, ky, kz = self._gain
-        self.gust_ned_m_s = (a * gx + kx * nx, a * gy + ky * ny, a * gz + kz * nz)
-        return self.gust_ned_m_s
+        i = self._index
+        if i >= len(self._block):
+            self._refill()
+            i = 0
+        self._index = i + 1
+        self.gust_ned_m_s = gust = self._block[i]
+        return gust

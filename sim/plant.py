@@ -37,6 +37,8 @@ from sim.rigid_body import make_rk4_step
 from sim.rotors import make_rotor_stage, make_setpoint_stage
 from sim.types import MotorCommand, PlantCommand, TruthState, Vec3, WrenchCommand
 
+ZERO3: Vec3 = (0.0, 0.0, 0.0)
+
 NAN = math.nan
 
 
@@ -241,15 +243,21 @@ class Plant:
         motor_mode, battery_every = self._motor_mode, self._battery_every
         inv_m, g, neg2_inv_m, ground_z = self._inv_m, self._g, self._neg2_inv_m, self._ground_z
         k, s, w, thrusts = self._k, self._s, self._w, self._thrusts
+        on_ground = self._on_ground
+        fault_version, fault_next_s = self._fault_version, self._fault_next_s
+        sp, rho, bias, w_fixed = self._sp, self._rho, self._bias, self._w_fixed
+        dist_force, dist_torque = (self._dist_force, self._dist_torque) if field is not None else (ZERO3, ZERO3)
+        fn = fe = 0.0
+        fd = g
         for _ in range(n):
             t = k * dt
             if motor_mode:
-                if faults.version != self._fault_version or t >= self._fault_next_s:
+                if faults.version != fault_version or t >= fault_next_s:
                     self._w = w  # stuck-speed faults capture the current rotor speed
                     self._refresh_faults(t)
-                w, thrusts, thrust, tx, ty, tz, hz = rotor_stage(
-                    w, self._sp, self._rho, self._bias, self._w_fixed
-                )
+                    fault_version, fault_next_s = self._fault_version, self._fault_next_s
+                    sp, rho, bias, w_fixed = self._sp, self._rho, self._bias, self._w_fixed
+                w, thrusts, thrust, tx, ty, tz, hz = rotor_stage(w, sp, rho, bias, w_fixed)
             else:
                 thrust, tx, ty, tz = self._wrench_cmd
                 hz = 0.0
@@ -258,12 +266,10 @@ class Plant:
                 thrust, tx, ty, tz = thrust + d_thrust, tx + dx, ty + dy, tz + dz
             wrench = (thrust, tx, ty, tz)
             if field is not None:
-                (fn, fe, fd), dtorque = self._dist_force, self._dist_torque = field.evaluate(t)
-                tx, ty, tz = tx + dtorque[0], ty + dtorque[1], tz + dtorque[2]
+                dist_force, dist_torque = field.evaluate(t)
+                tx, ty, tz = tx + dist_torque[0], ty + dist_torque[1], tz + dist_torque[2]
+                fn, fe, fd = dist_force
                 fn, fe, fd = fn * inv_m, fe * inv_m, fd * inv_m + g
-            else:
-                fn = fe = 0.0
-                fd = g
             if gust is None:
                 wn, we, wd = wind = wind_const
             else:
@@ -272,24 +278,25 @@ class Plant:
                 wn, we, wd = wind = (cn + gn, ce + ge, cd + gd)
             t2 = neg2_inv_m * thrust
             s_prev = s
-            if self._on_ground:
+            if on_ground:
                 qx, qy = s[7], s[8]
                 if 0.5 * t2 * (1.0 - 2.0 * (qx * qx + qy * qy)) + fd < 0.0:
-                    self._on_ground = False
-            if not self._on_ground:
+                    on_ground = False
+            if not on_ground:
                 new = rk4(s, (t2, tx, ty, tz, fn, fe, fd, wn, we, wd, hz))
                 if new[2] >= ground_z:
                     self._touchdown_speed = new[5]
                     new = (new[0], new[1], ground_z, 0.0, 0.0, 0.0, *level_keep_heading(*new[6:10]),
                            0.0, 0.0, 0.0)
-                    self._on_ground = True
+                    on_ground = True
                 s = new
             k += 1
             if k % battery_every == 0:
                 self._w, self._wrench = w, wrench  # what the shaft power is computed from
                 self.battery.update(battery_every * dt, self._shaft_power_W())
         self._k, self._s, self._s_prev, self._w, self._thrusts = k, s, s_prev, w, thrusts
-        self._wrench, self._wind_now = wrench, wind
+        self._wrench, self._wind_now, self._on_ground = wrench, wind, on_ground
+        self._dist_force, self._dist_torque = dist_force, dist_torque
         self._truth = None
 
     # ------------------------------------------------------------------ internals

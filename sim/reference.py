@@ -16,8 +16,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal, NamedTuple, Union
 
 import pydantic
 from pydantic import Field
@@ -27,9 +26,9 @@ from sim.profiles import Constant, Profile
 from sim.types import Vec3
 
 
-@dataclass(frozen=True, slots=True)
-class ReferenceSample:
-    """Reference at one time: NED position/velocity/acceleration, yaw and yaw rate."""
+class ReferenceSample(NamedTuple):
+    """Reference at one time: NED position/velocity/acceleration, yaw and yaw rate (the field
+    order of fcsitl's TrajectorySetpoint, so one converts to the other by unpacking)."""
 
     t_s: float
     position_ned_m: Vec3

@@ -157,12 +157,26 @@ class _Substitute(ast.NodeTransformer):
         return node
 
 
+def _unpacked_names(stmt: ast.stmt) -> tuple[str, list[str]] | None:
+    """(source, targets) of `t1, t2, ... = source` with distinct plain names, else None."""
+    if not (isinstance(stmt, ast.Assign) and len(stmt.targets) == 1
+            and isinstance(stmt.targets[0], ast.Tuple) and isinstance(stmt.value, ast.Name)
+            and all(isinstance(e, ast.Name) for e in stmt.targets[0].elts)):
+        return None
+    names = [e.id for e in stmt.targets[0].elts]
+    if len(set(names)) != len(names) or stmt.value.id in names:
+        return None
+    return stmt.value.id, names
+
+
 def _propagate_copies(function: ast.FunctionDef) -> None:
     """In straight-line code, drop copies `a = b` and read b where a was read; a copy is
-    written back just before b is reassigned."""
+    written back just before b is reassigned. A repeated unpacking `a1, a2 = u` of a tuple
+    name unpacked before (u and the earlier targets unchanged since) becomes copies too."""
     if not all(isinstance(stmt, ast.Assign | ast.Return) for stmt in function.body):
         return
     alias: dict[str, str] = {}
+    unpacked: dict[str, list[str]] = {}  # tuple name -> the names it was unpacked into
     body: list[ast.stmt] = []
     for stmt in function.body:
         stmt = _Substitute(alias).visit(stmt)
@@ -172,11 +186,22 @@ def _propagate_copies(function: ast.FunctionDef) -> None:
                 body.append(ast.Assign([ast.Name(a, ast.Store())], ast.Name(b, ast.Load())))
             if a in stored or b in stored:
                 del alias[a]
+        for source, names in list(unpacked.items()):
+            if source in stored or stored.intersection(names):
+                del unpacked[source]
         if (isinstance(stmt, ast.Assign) and len(stmt.targets) == 1
                 and isinstance(stmt.targets[0], ast.Name) and isinstance(stmt.value, ast.Name)):
             if stmt.targets[0].id != stmt.value.id:
                 alias[stmt.targets[0].id] = stmt.value.id
             continue
+        unpacking = _unpacked_names(stmt)
+        if unpacking is not None:
+            source, names = unpacking
+            earlier = unpacked.get(source)
+            if earlier is not None and len(earlier) == len(names):
+                alias.update((a, b) for a, b in zip(names, earlier) if a != b)
+                continue
+            unpacked[source] = names
         body.append(stmt)
     function.body = body
 

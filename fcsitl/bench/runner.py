@@ -87,22 +87,14 @@ def run_flight(
     has_estimate: set[str] = set()
 
     truth = plant.truth
-    nav = navigator.estimate(truth)
-    estimate = StateEstimate(
-        nav.t_s, nav.position_ned_m, nav.velocity_ned_m_s, nav.quaternion_wxyz,
-        nav.angular_velocity_frd_rad_s,
-    )
+    estimate = StateEstimate._make(navigator.estimate(truth))  # same fields, same order
     controller.reset(estimate)
     diverged = nan = False
     k_end = n_ticks
     report_every = max(1, n_ticks // 100)
     for k in range(n_ticks):
         t_s = k * tick_dt
-        sample = reference.at(t_s)
-        setpoint = TrajectorySetpoint(
-            t_s, sample.position_ned_m, sample.velocity_ned_m_s, sample.acceleration_ned_m_s2,
-            sample.yaw_rad, sample.yaw_rate_rad_s,
-        )
+        setpoint = TrajectorySetpoint._make(reference.at(t_s))  # same fields, same order
         command = controller.update(estimate, setpoint)
         applied = controller.applied()
         internals = controller.internals()
@@ -115,10 +107,10 @@ def run_flight(
         px, py, pz = truth.position_ned_m
         for name, value in zip(CHANNELS, (px, py, pz, roll, pitch, yaw)):
             act[name][k] = value
-        ref["x"][k], ref["y"][k], ref["z"][k] = sample.position_ned_m
+        ref["x"][k], ref["y"][k], ref["z"][k] = setpoint.position_ned_m
         ref["roll"][k] = internals.extra.get("roll_cmd_rad", 0.0)
         ref["pitch"][k] = internals.extra.get("pitch_cmd_rad", 0.0)
-        ref["yaw"][k] = sample.yaw_rad
+        ref["yaw"][k] = setpoint.yaw_rad
         tx, ty, tz = applied.torque_frd_Nm
         inp["thrust"][k], inp["tau_x"][k], inp["tau_y"][k], inp["tau_z"][k] = (
             applied.thrust_N, tx, ty, tz,
@@ -140,17 +132,13 @@ def run_flight(
         if not all(math.isfinite(v) for v in (px, py, pz, roll, pitch, yaw)):
             nan = diverged = True
         else:
-            err = math.dist(truth.position_ned_m, sample.position_ned_m)
+            err = math.dist(truth.position_ned_m, setpoint.position_ned_m)
             tilt_cos = 1.0 - 2.0 * (truth.quaternion_wxyz[1] ** 2 + truth.quaternion_wxyz[2] ** 2)
             diverged = err > DIVERGED_POSITION_ERROR_M or tilt_cos < 0.0
         if diverged:
             k_end = k + 1
             break
-        nav = navigator.estimate(truth)
-        estimate = StateEstimate(
-            nav.t_s, nav.position_ned_m, nav.velocity_ned_m_s, nav.quaternion_wxyz,
-            nav.angular_velocity_frd_rad_s,
-        )
+        estimate = StateEstimate._make(navigator.estimate(truth))
         if progress is not None and k % report_every == 0:
             progress(k / n_ticks)
     if progress is not None:

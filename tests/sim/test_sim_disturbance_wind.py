@@ -108,3 +108,18 @@ def test_gusts_are_seeded_and_have_the_configured_statistics():
     x = samples[:, 0]
     rho = np.corrcoef(x[:-100], x[100:])[0, 1]
     assert rho == pytest.approx(math.exp(-1.0), abs=0.08)
+
+
+def test_removing_the_disturbances_at_run_time_clears_them_from_the_truth(ideal_airframe):
+    plant = airborne_plant(ideal_airframe)
+    plant.set_disturbances([
+        Disturbance(channel="force_ned_N", x=Constant(value=1.5)),
+        Disturbance(channel="torque_frd_Nm", z=Constant(value=0.2)),
+    ])
+    plant.step(WrenchCommand(ideal_airframe.weight_N, (0.0, 0.0, 0.0)))
+    assert plant.truth.disturbance_force_ned_N == (1.5, 0.0, 0.0)
+    assert plant.truth.disturbance_torque_frd_Nm == (0.0, 0.0, 0.2)
+    plant.set_disturbances([])
+    plant.step(WrenchCommand(ideal_airframe.weight_N, (0.0, 0.0, 0.0)))
+    assert plant.truth.disturbance_force_ned_N == (0.0, 0.0, 0.0)
+    assert plant.truth.disturbance_torque_frd_Nm == (0.0, 0.0, 0.0)

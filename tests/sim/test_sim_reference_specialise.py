@@ -109,6 +109,62 @@ def test_inlining_keeps_values_read_after_the_source_of_a_copy_is_reassigned():
         assert folded(v, w) == outer(v, w)
 
 
+
+def _unpacking_counts(fn) -> int:
+    """How many `a, b, ... = name` statements the specialised source of fn compiles to."""
+    import ast
+    import builtins
+
+    import sim.specialise as module
+
+    seen: list[int] = []
+    original = builtins.compile
+
+    def spy(tree, filename, mode):
+        seen.append(sum(
+            isinstance(n, ast.Assign) and isinstance(n.targets[0], ast.Tuple)
+            and isinstance(n.value, ast.Name) for n in ast.walk(tree)))
+        return original(tree, filename, mode)
+
+    module.compile = spy
+    try:
+        specialise(fn)
+    finally:
+        del module.compile
+    return seen[0]
+
+
+def test_an_unchanged_tuple_is_unpacked_once_and_reassignments_are_followed():
+    def make():
+        gain = 3.0
+
+        def stage(y, u):
+            a, b = u
+            return y * gain + a - b
+
+        def twice(y, u):
+            y1 = stage(y, u)
+            y2 = stage(y1, u)
+            return y1 + y2
+
+        def reassigned(y, u):
+            a, b = u
+            u = (b, a)  # the tuple changes: the second unpacking must read the new one
+            c, d = u
+            a = a + 1.0  # an earlier target changes: later reads keep their own values
+            return a * 7.0 + b * 5.0 + c * 3.0 + d
+
+        return twice, reassigned
+
+    twice, reassigned = make()
+    assert _unpacking_counts(twice) == 1
+    assert _unpacking_counts(reassigned) == 2
+    folded_twice, folded_reassigned = specialise(twice), specialise(reassigned)
+    for y, u in ((1.0, (2.0, 0.5)), (-3.0, (0.25, 4.0))):
+        assert folded_twice(y, u) == twice(y, u)
+        assert folded_reassigned(y, u) == reassigned(y, u)
+
+
 def _closures():
     """Callers whose calls must stay calls: inside an expression, with a free name the caller
     also binds, with an argument that has side effects, inside a comprehension."""
