@@ -47,7 +47,7 @@ def _largest_fraction(base: tuple[float, ...], delta: tuple[float, ...], upper: 
 class QuadXAllocator:
     """`apply(thrust_N, tau_x, tau_y, tau_z) -> (MotorCommand, AppliedWrench)`."""
 
-    __slots__ = ("_mix", "_col", "_rp", "_yaw", "_t_max", "_n")
+    __slots__ = ("_mix", "_rows", "_t_max", "_n")
 
     def __init__(self, model: VehicleModel) -> None:
         n = len(model.motor_position_frd_m)
@@ -66,9 +66,8 @@ class QuadXAllocator:
         self._n = n
         self._t_max = model.motor_thrust_max_N
         self._mix = tuple(tuple(float(v) for v in row) for row in mix)
-        self._col = tuple(float(v) for v in inv[:, 0])
-        self._rp = tuple((float(inv[i, 1]), float(inv[i, 2])) for i in range(4))
-        self._yaw = tuple(float(v) for v in inv[:, 3])
+        # per motor: (collective, roll, pitch, yaw) columns of the inverse mix
+        self._rows = tuple(tuple(float(v) for v in inv[i, :]) for i in range(4))
 
     def motor_thrusts(
         self, thrust_N: float, tau_x: float, tau_y: float, tau_z: float
@@ -76,19 +75,18 @@ class QuadXAllocator:
         """Prioritised motor thrusts (N), each in [0, T_max]."""
         t_max = self._t_max
         thrust = 0.0 if thrust_N < 0.0 else min(thrust_N, self._n * t_max)
-        c0, c1, c2, c3 = self._col
-        (a0, b0), (a1, b1), (a2, b2), (a3, b3) = self._rp
-        y0, y1, y2, y3 = self._yaw
-        base = (c0 * thrust, c1 * thrust, c2 * thrust, c3 * thrust)
-        diff = (a0 * tau_x + b0 * tau_y, a1 * tau_x + b1 * tau_y,
-                a2 * tau_x + b2 * tau_y, a3 * tau_x + b3 * tau_y)
-        m0 = base[0] + diff[0] + y0 * tau_z
-        m1 = base[1] + diff[1] + y1 * tau_z
-        m2 = base[2] + diff[2] + y2 * tau_z
-        m3 = base[3] + diff[3] + y3 * tau_z
+        (c0, a0, b0, y0), (c1, a1, b1, y1), (c2, a2, b2, y2), (c3, a3, b3, y3) = self._rows
+        # each motor: collective share + roll/pitch differential + yaw differential
+        m0 = c0 * thrust + (a0 * tau_x + b0 * tau_y) + y0 * tau_z
+        m1 = c1 * thrust + (a1 * tau_x + b1 * tau_y) + y1 * tau_z
+        m2 = c2 * thrust + (a2 * tau_x + b2 * tau_y) + y2 * tau_z
+        m3 = c3 * thrust + (a3 * tau_x + b3 * tau_y) + y3 * tau_z
         if (0.0 <= m0 <= t_max and 0.0 <= m1 <= t_max
                 and 0.0 <= m2 <= t_max and 0.0 <= m3 <= t_max):
             return m0, m1, m2, m3
+        base = (c0 * thrust, c1 * thrust, c2 * thrust, c3 * thrust)
+        diff = (a0 * tau_x + b0 * tau_y, a1 * tau_x + b1 * tau_y,
+                a2 * tau_x + b2 * tau_y, a3 * tau_x + b3 * tau_y)
         alpha = _largest_fraction(base, diff, t_max)
         rp = (base[0] + alpha * diff[0], base[1] + alpha * diff[1],
               base[2] + alpha * diff[2], base[3] + alpha * diff[3])
@@ -103,9 +101,9 @@ class QuadXAllocator:
         """Thrust and torques produced by the given motor thrusts."""
         t0, t1, t2, t3 = motor_thrust_N
         r0, r1, r2, r3 = self._mix
-        return AppliedWrench(
-            thrust_N=t0 + t1 + t2 + t3,
-            torque_frd_Nm=(
+        return AppliedWrench(  # positional: thrust_N, torque_frd_Nm
+            t0 + t1 + t2 + t3,
+            (
                 r1[0] * t0 + r1[1] * t1 + r1[2] * t2 + r1[3] * t3,
                 r2[0] * t0 + r2[1] * t1 + r2[2] * t2 + r2[3] * t3,
                 r3[0] * t0 + r3[1] * t1 + r3[2] * t2 + r3[3] * t3,
@@ -118,7 +116,7 @@ class QuadXAllocator:
         """-> (MotorCommand normalised u_i = T_i/T_max, AppliedWrench from the clamped T_i)."""
         t = self.motor_thrusts(thrust_N, tau_x, tau_y, tau_z)
         inv = 1.0 / self._t_max
-        command = MotorCommand(normalised=(t[0] * inv, t[1] * inv, t[2] * inv, t[3] * inv))
+        command = MotorCommand((t[0] * inv, t[1] * inv, t[2] * inv, t[3] * inv))  # normalised
         return command, self.wrench(t)
 
 

@@ -120,17 +120,16 @@ class SlidingModeAttitudeLaw:
         sth, cth = math.sin(pitch), math.cos(pitch)
         a_ = sphi * cth
         b_ = cphi * cth
-        ref_rate = (dphi - sth * dpsi, cphi * dth + a_ * dpsi, -sphi * dth + b_ * dpsi)
-        ref_acc = (aphi - sth * apsi, cphi * ath + a_ * apsi, -sphi * ath + b_ * apsi)
-        err = (roll - ref[0], pitch - ref[1], wrap_pi(yaw - ref[2]))
-        g = self._gyro
-        drift = (g[0] * q * r, g[1] * p * r, g[2] * p * q)
-        tau = applied.torque_frd_Nm
-        ch = self.channels
+        g_roll, g_pitch, g_yaw = self._gyro
+        tau_x, tau_y, tau_z = applied.torque_frd_Nm
+        c_roll, c_pitch, c_yaw = self.channels
         return (
-            ch[0].update(dt_s, err[0], p - ref_rate[0], p, drift[0], ref_acc[0], tau[0]),
-            ch[1].update(dt_s, err[1], q - ref_rate[1], q, drift[1], ref_acc[1], tau[1]),
-            ch[2].update(dt_s, err[2], r - ref_rate[2], r, drift[2], ref_acc[2], tau[2]),
+            c_roll.update(dt_s, roll - ref[0], p - (dphi - sth * dpsi), p, g_roll * q * r,
+                          aphi - sth * apsi, tau_x),
+            c_pitch.update(dt_s, pitch - ref[1], q - (cphi * dth + a_ * dpsi), q, g_pitch * p * r,
+                           cphi * ath + a_ * apsi, tau_y),
+            c_yaw.update(dt_s, wrap_pi(yaw - ref[2]), r - (-sphi * dth + b_ * dpsi), r,
+                         g_yaw * p * q, -sphi * ath + b_ * apsi, tau_z),
         )
 
     def internals(self) -> dict[str, dict[str, float]]:
