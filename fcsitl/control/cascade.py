@@ -23,18 +23,11 @@ from fcsitl.control.types import (
     ControllerInternals,
     StateEstimate,
     TrajectorySetpoint,
+    estimate_finite,
 )
 from sim.types import PlantCommand
 
 _isfinite = math.isfinite
-
-
-def _estimate_finite(estimate: StateEstimate) -> bool:
-    """True when every field of the estimate is finite (a sum is non-finite otherwise)."""
-    return _isfinite(
-        sum(estimate.position_ned_m) + sum(estimate.velocity_ned_m_s)
-        + sum(estimate.quaternion_wxyz) + sum(estimate.angular_velocity_frd_rad_s)
-    )
 
 
 class CascadeController:
@@ -84,7 +77,7 @@ class CascadeController:
     def update(self, estimate: StateEstimate, setpoint: TrajectorySetpoint) -> PlantCommand:
         """One tick: position law on its divider, attitude law, allocation -> plant command."""
         self._internals = None
-        if not _estimate_finite(estimate):
+        if not estimate_finite(estimate):
             return self._hover_tick()
         if self._tick % self.position_divider == 0:
             cmd = self.position_law.update(
@@ -102,7 +95,7 @@ class CascadeController:
     def update_attitude(self, estimate: StateEstimate, command: AttitudeCommand) -> PlantCommand:
         """Attitude-only tick (offboard attitude targets): bypasses the position law."""
         self._internals = None
-        if not _estimate_finite(estimate):
+        if not estimate_finite(estimate):
             return self._hover_tick()
         if not (
             _isfinite(command.thrust_N) and _isfinite(command.roll_rad)

@@ -27,6 +27,15 @@ class StateEstimate(NamedTuple):
     angular_velocity_frd_rad_s: Vec3
 
 
+def estimate_finite(e: StateEstimate) -> bool:
+    """True when every field of the estimate is finite (a sum of finite floats is finite,
+    NaN and Inf propagate through it)."""
+    return math.isfinite(
+        e.t_s + sum(e.position_ned_m) + sum(e.velocity_ned_m_s) + sum(e.quaternion_wxyz)
+        + sum(e.angular_velocity_frd_rad_s)
+    )
+
+
 class TrajectorySetpoint(NamedTuple):
     """Position-loop reference (PX4 trajectory_setpoint semantics).
 

@@ -23,7 +23,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from fcsitl.control.base import FlightController, VehicleModel
-from fcsitl.control.types import NAN, AttitudeCommand, StateEstimate, TrajectorySetpoint, Vec3
+from fcsitl.control.types import (
+    NAN, AttitudeCommand, StateEstimate, TrajectorySetpoint, Vec3, estimate_finite,
+)
 from fcsitl.geo import GeoPoint, TelemetryGeodetic, geodetic_to_ned, is_valid_geodetic, ned_to_geodetic
 from fcsitl.vehicle.commander import ArmingContext, Commander, mode_refusal, prearm_failure
 from fcsitl.vehicle.events import Severity, StatusEvent
@@ -86,14 +88,6 @@ class VehicleInputs:
 
 def _finite(values: tuple[float, ...]) -> bool:
     return all(math.isfinite(v) for v in values)
-
-
-def _estimate_finite(e: StateEstimate) -> bool:
-    """True when every field is finite (a sum of finite floats is finite; NaN/Inf propagate)."""
-    return math.isfinite(
-        e.t_s + sum(e.position_ned_m) + sum(e.velocity_ned_m_s) + sum(e.quaternion_wxyz)
-        + sum(e.angular_velocity_frd_rad_s)
-    )
 
 
 def _command_finite(command: object) -> bool:
@@ -359,7 +353,7 @@ class Vehicle:
         """
         self._t_s, self._inputs, self._snapshot = t_s, inputs, None
         self._ticks += 1
-        self._estimate_valid = _estimate_finite(estimate)
+        self._estimate_valid = estimate_finite(estimate)
         if self._estimate_valid:
             self._estimate = estimate
             if self._fast_ticks > 0 and self._reference is not None and self._commander.armed:
