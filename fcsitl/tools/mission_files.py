@@ -18,6 +18,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from fcsitl.mavlink.mission_items import WireItem
+
 WPL_HEADER = "QGC WPL 110"
 GLOBAL_FRAMES = frozenset({0, 3, 5, 6, 10, 11})  # MAV_FRAME_GLOBAL* (x/y are lat/lon)
 NAN = math.nan
@@ -35,26 +37,14 @@ class PlanItem:
     autocontinue: bool = True
 
 
-@dataclass(frozen=True, slots=True)
-class WireFields:
-    """MISSION_ITEM_INT fields of one item (seq and targets are added by the sender)."""
-
-    frame: int
-    command: int
-    autocontinue: int
-    params: tuple[float, float, float, float]
-    x: int
-    y: int
-    z: float
-
-
-def to_wire(item: PlanItem) -> WireFields:
+def to_wire(item: PlanItem, seq: int) -> WireItem:
+    """Item `seq` of a mission as the MISSION_ITEM_INT fields it is sent with."""
     p = item.params
     if item.frame in GLOBAL_FRAMES:
         x, y = (0 if math.isnan(v) else round(v * 1e7) for v in (p[4], p[5]))
     else:
         x, y = (0 if math.isnan(v) else round(v) for v in (p[4], p[5]))
-    return WireFields(item.frame, item.command, int(item.autocontinue), (p[0], p[1], p[2], p[3]), x, y, p[6])
+    return WireItem(seq, item.frame, item.command, int(item.autocontinue), (p[0], p[1], p[2], p[3]), x, y, p[6])
 
 
 def from_wire(frame: int, command: int, autocontinue: int, params: tuple[float, ...], x: int, y: int,

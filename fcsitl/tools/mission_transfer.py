@@ -12,7 +12,8 @@ from __future__ import annotations
 import time
 
 from fcsitl.tools.connection import M, VehicleConnection, VehicleUnreachable
-from fcsitl.tools.mission_files import PlanItem, WireFields, from_wire, to_wire
+from fcsitl.mavlink.mission_items import WireItem
+from fcsitl.tools.mission_files import PlanItem, from_wire, to_wire
 
 TRIES = 3
 MISSION = M.MAV_MISSION_TYPE_MISSION
@@ -36,7 +37,7 @@ def _refusal(link: VehicleConnection, ack, text: str) -> MissionRefused:
 
 def upload(link: VehicleConnection, items: list[PlanItem]) -> None:
     """Replace the vehicle's mission by `items` (raises MissionRefused / VehicleUnreachable)."""
-    wire: list[WireFields] = [to_wire(item) for item in items]
+    wire: list[WireItem] = [to_wire(item, seq) for seq, item in enumerate(items)]
     target = link.target_system
     text = ""
     for _ in range(TRIES):
@@ -53,11 +54,7 @@ def upload(link: VehicleConnection, items: list[PlanItem]) -> None:
                     raise _refusal(link, msg, text)
                 return
             elif 0 <= msg.seq < len(wire):
-                f = wire[msg.seq]
-                link.mav.mission_item_int_send(
-                    target, 1, msg.seq, f.frame, f.command, int(msg.seq == 0), f.autocontinue,
-                    *f.params, f.x, f.y, f.z, MISSION,
-                )
+                link.mav.send(wire[msg.seq].message(target, 1, current=msg.seq == 0))
     raise VehicleUnreachable(f"no answer to the mission upload after {TRIES} tries")
 
 

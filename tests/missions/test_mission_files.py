@@ -47,7 +47,8 @@ def test_round_trips_through_both_formats_and_the_wire():
     items, _ = read_mission_file(EXAMPLE)
     assert same_items(read_plan(write_plan(items, HOME))[0], items)
     assert same_items(read_wpl(write_wpl(items, HOME)), items)
-    wire = [to_wire(i) for i in items]
+    wire = [to_wire(item, seq) for seq, item in enumerate(items)]
+    assert [w.seq for w in wire] == list(range(len(items)))
     assert (wire[1].x, wire[1].y) == (round(items[1].params[4] * 1e7), round(items[1].params[5] * 1e7))
     back = [from_wire(w.frame, w.command, w.autocontinue, w.params, w.x, w.y, w.z) for w in wire]
     assert all(abs(a.params[4] - b.params[4]) < 1e-7 for a, b in zip(back, items))
