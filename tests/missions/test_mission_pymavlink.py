@@ -81,7 +81,11 @@ def test_pymavlink_flies_a_mission_with_speed_change_and_rtl(tmp_path):
             home = client.wait("GLOBAL_POSITION_INT")
             lat0, lon0 = home.lat * 1e-7, home.lon * 1e-7
             items = mission(lat0, lon0)
-            assert upload(client, items) == [0, 1, 2, 3, 4]
+            requested = upload(client, items)
+            # items requested in order; a request the vehicle re-sends after its 0.25 s wall-clock
+            # retry (PX4's behaviour when an answer is late) repeats the item it waits for
+            assert [seq for k, seq in enumerate(requested) if seq not in requested[:k]] == [0, 1, 2, 3, 4]
+            assert all(a == b or a == b + 1 for b, a in zip(requested, requested[1:]))
             assert all(same(a, b) for a, b in zip(download(client), items, strict=True))
             idle = client.wait("MISSION_CURRENT")
             assert (idle.seq, idle.total, idle.mission_state) == (0, 5, M.MISSION_STATE_NOT_STARTED)
