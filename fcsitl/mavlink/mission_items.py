@@ -12,6 +12,8 @@ vehicle's `MissionItem`, or a `Refusal` (MAV_MISSION_RESULT + reason for STATUST
   MIS_TAKEOFF_ALT, else 0 < height <= 10000 m (its x/y are not flown: it climbs vertically);
 - DO_CHANGE_SPEED: p1 speed type NaN/0/1 (climb/descent speeds refused), p2 m/s in (0, 50],
   -1 or NaN = no change, -2 = back to MPC_XY_CRUISE; NAV_DELAY: p1 >= 0 s (time of day refused);
+- DO_JUMP: p1 the target item and p2 the repeat count, whole numbers >= 0 (the vehicle checks
+  that the target is another item of the mission);
 - any other command (camera, gimbal, ...) is accepted and flagged `skipped`.
 """
 
@@ -36,6 +38,7 @@ MAX_HEIGHT_M = 10000.0
 MAX_HOLD_S = 86400.0
 MAX_ACCEPTANCE_M = 1000.0
 MAX_SPEED_M_S = 50.0
+MAX_JUMP = 65535  # jump target and repeat count (uint16 in PX4's mission_item)
 INVALID_PARAM = (
     M.MAV_MISSION_INVALID_PARAM1,
     M.MAV_MISSION_INVALID_PARAM2,
@@ -103,6 +106,10 @@ def _param_refusal(wire: WireItem) -> Refusal | None:
         return Refusal(M.MAV_MISSION_INVALID_PARAM2, f"acceptance radius {p2} m not in 0..{MAX_ACCEPTANCE_M:g}")
     if command in (C.NAV_WAYPOINT, C.NAV_TAKEOFF, C.NAV_LAND) and not _in_range(p4, -360.0, 360.0):
         return Refusal(M.MAV_MISSION_INVALID_PARAM4, f"yaw {p4} deg not in -360..360")
+    if command == C.DO_JUMP:
+        for index, (value, what) in enumerate(((p1, "jump target"), (p2, "repeat count"))):
+            if not (value >= 0.0 and value == int(value) and value <= MAX_JUMP):
+                return Refusal(INVALID_PARAM[index], f"{what} {value} is not a whole number in 0..{MAX_JUMP}")
     if command == C.DO_CHANGE_SPEED:
         if not (math.isnan(p1) or p1 in (0.0, 1.0)):
             return Refusal(M.MAV_MISSION_INVALID_PARAM1, f"speed type {p1} not supported (0/1 only)")
@@ -164,5 +171,7 @@ def decode_item(msg: mavlink.MAVLink_message, home_amsl_m: float) -> DecodedItem
     yaw = math.radians(p4) if command in (C.NAV_WAYPOINT, C.NAV_TAKEOFF, C.NAV_LAND) else NAN
     acceptance = p2 if command == C.NAV_WAYPOINT and p2 > 0.0 else NAN
     speed = p2 if command == C.DO_CHANGE_SPEED and p2 != -1.0 else NAN
-    item = MissionItem(wire.seq, command, lat, lon, alt, hold, acceptance, yaw, speed, bool(wire.autocontinue))
+    jump_seq, jump_repeat = (int(p1), int(p2)) if command == C.DO_JUMP else (-1, 0)
+    item = MissionItem(wire.seq, command, lat, lon, alt, hold, acceptance, yaw, speed,
+                       bool(wire.autocontinue), jump_seq, jump_repeat)
     return DecodedItem(wire, item, command not in KNOWN_COMMANDS)

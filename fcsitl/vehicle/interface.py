@@ -171,6 +171,7 @@ class MissionCommand(enum.IntEnum):
     NAV_LAND = 21
     NAV_TAKEOFF = 22
     NAV_DELAY = 93
+    DO_JUMP = 177
     DO_CHANGE_SPEED = 178
 
 
@@ -181,7 +182,8 @@ class MissionItem:
     Position: geodetic degrees and m AMSL; NaN = "where the vehicle is" (per axis). hold_s: the
     wait after reaching the item (WAYPOINT/LOITER_TIME hold, NAV_DELAY delay). NaN
     acceptance_radius_m = NAV_ACC_RAD; NaN yaw_rad = keep the heading. speed_m_s (DO_CHANGE_SPEED):
-    > 0 new cruise speed, -2 back to MPC_XY_CRUISE, NaN no change.
+    > 0 new cruise speed, -2 back to MPC_XY_CRUISE, NaN no change. DO_JUMP: jump_seq is the
+    item flown next, jump_repeat how many times the jump is taken before the mission goes on.
     """
 
     seq: int
@@ -194,6 +196,8 @@ class MissionItem:
     yaw_rad: float = NAN
     speed_m_s: float = NAN
     autocontinue: bool = True
+    jump_seq: int = -1
+    jump_repeat: int = 0
 
 
 class VehicleSnapshot(NamedTuple):

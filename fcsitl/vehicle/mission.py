@@ -12,6 +12,8 @@ leg object means "retarget"). Items complete in order, at most one per tick:
 - NAV_LAND: fly to the item position (if given) at the current altitude, then land; done on
   touchdown. NAV_RETURN_TO_LAUNCH: the RETURN behaviour; done on touchdown;
 - NAV_DELAY: brake, wait `hold_s`. DO_CHANGE_SPEED: a cruise-speed change (`take_speed_change`);
+- DO_JUMP: the next item is `jump_seq`, `jump_repeat` times (counted per DO_JUMP item); then
+  the mission goes on past it. A jump is no reached item; the counts restart with the mission;
 - any other command: skipped.
 After the last item the mission is COMPLETE and the last leg is held (on the ground the vehicle
 idles); `begin` on the ground after completion restarts from item 0. autocontinue=False stops
@@ -67,6 +69,8 @@ class PlannedItem:
     yaw_rad: float
     speed_m_s: float
     autocontinue: bool
+    jump_seq: int = -1  # DO_JUMP only
+    jump_repeat: int = 0
 
 
 GeodeticToNed = Callable[[float, float, float], Vec3]
@@ -85,6 +89,8 @@ def plan_items(items: Sequence[MissionItem], to_ned: GeodeticToNed) -> tuple[Pla
             item.yaw_rad,
             item.speed_m_s,
             item.autocontinue,
+            item.jump_seq,
+            item.jump_repeat,
         )
         for item in items
     )
@@ -118,6 +124,7 @@ class MissionExecutor:
         self._item_t0_s = 0.0
         self._reached_t_s: float | None = None
         self._speed_change: float | None = None
+        self._jumps_taken: dict[int, int] = {}  # DO_JUMP seq -> jumps taken so far
 
     # --- commands -----------------------------------------------------------------------------
 
@@ -128,6 +135,7 @@ class MissionExecutor:
         self.complete = self.started = self._waiting = False
         self._leg = self._takeoff_leg = None
         self._entered = False
+        self._jumps_taken = {}
 
     def set_current(self, seq: int) -> bool:
         """Fly item `seq` next; False (nothing changed) when out of range."""
@@ -145,6 +153,7 @@ class MissionExecutor:
             return
         if self.complete and landed:
             self.current, self.complete = 0, False
+            self._jumps_taken = {}
         self.started = True
         self._waiting = self._entered = False
         self._leg = self._takeoff_leg = None
@@ -270,10 +279,17 @@ class MissionExecutor:
         return True
 
     def _finish(self, item: PlannedItem) -> None:
-        self.reached_seq = item.seq
-        self.reached_count += 1
         self._entered = False
-        self._waiting = not item.autocontinue
+        if item.command == C.DO_JUMP:
+            taken = self._jumps_taken.get(item.seq, 0)
+            if taken < item.jump_repeat:
+                self._jumps_taken[item.seq] = taken + 1
+                self.current = item.jump_seq
+                return
+        else:
+            self.reached_seq = item.seq
+            self.reached_count += 1
+            self._waiting = not item.autocontinue
         if self.current + 1 >= len(self.items):
             self.complete = True
         else:

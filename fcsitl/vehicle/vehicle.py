@@ -50,6 +50,7 @@ from fcsitl.vehicle.interface import (
     HomePosition,
     LandedState,
     MavResult,
+    MissionCommand,
     MissionItem,
     MissionProgress,
     OffboardAttitudeTarget,
@@ -281,12 +282,21 @@ class Vehicle:
 
     def set_mission(self, items: tuple[MissionItem, ...]) -> CommandOutcome:
         """Replace the mission (empty = clear; in MISSION the vehicle then holds). Refused when
-        a value is infinite or the first waypoint is farther than MIS_DIST_1WP (m) from home."""
+        a value is infinite, a DO_JUMP does not target another item, or the first waypoint is
+        farther than MIS_DIST_1WP (m) from home."""
         for item in items:
             values = (item.latitude_deg, item.longitude_deg, item.altitude_amsl_m, item.hold_s,
                       item.acceptance_radius_m, item.yaw_rad, item.speed_m_s)
             if any(math.isinf(v) for v in values):
                 return CommandOutcome(MavResult.DENIED, f"Mission rejected: item {item.seq} invalid")
+            if item.command == MissionCommand.DO_JUMP and not (
+                0 <= item.jump_seq < len(items) and item.jump_seq != item.seq
+            ):
+                return CommandOutcome(
+                    MavResult.DENIED,
+                    f"Mission rejected: DO_JUMP item {item.seq} jumps to {item.jump_seq}, "
+                    f"not another item of 0..{len(items) - 1}",
+                )
         planned = plan_items(items, self._to_ned)
         limit_m = param(self._params, "MIS_DIST_1WP")
         first = next((p for p in planned if math.isfinite(p.target_ned_m[0])), None)

@@ -10,7 +10,7 @@ from fcsitl.vehicle.mission import ACTIVE, COMPLETE, NO_MISSION, NOT_STARTED, PA
 from vehicle.harness import HOME, Sim
 
 NAN = math.nan
-WP, LOITER, RTL, LAND, TAKEOFF, DELAY, SPEED = 16, 19, 20, 21, 22, 93, 178
+WP, LOITER, RTL, LAND, TAKEOFF, DELAY, JUMP, SPEED = 16, 19, 20, 21, 22, 93, 177, 178
 HOME_GEO = GeoPoint(HOME.latitude_deg, HOME.longitude_deg, HOME.altitude_amsl_m)
 
 
@@ -150,4 +150,44 @@ def test_first_waypoint_too_far_refused_and_mission_kept() -> None:
     assert sim.vehicle.set_mission(kept).accepted
     outcome = sim.vehicle.set_mission((do(0, SPEED, speed_m_s=3.0), at(1, WP, 150.0, 0.0, 3.0)))
     assert outcome.result == MavResult.DENIED and "MIS_DIST_1WP" in outcome.reason
+    assert sim.vehicle.mission_progress().total == 1
+
+
+def test_do_jump_repeats_its_loop_then_goes_on_and_restarts_with_the_mission() -> None:
+    sim = Sim()
+    sim.arm_and_takeoff()
+    items = (
+        at(0, WP, 4.0, 0.0, 3.0, acceptance_radius_m=0.5),
+        at(1, WP, 4.0, 4.0, 3.0, acceptance_radius_m=0.5),
+        do(2, JUMP, jump_seq=0, jump_repeat=2),
+        at(3, WP, 0.0, 4.0, 3.0, acceptance_radius_m=0.5),
+        do(4, JUMP, jump_seq=3, jump_repeat=0),  # a jump taken 0 times is passed over
+    )
+    assert sim.vehicle.set_mission(items).accepted
+    assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
+    current_seen = []
+
+    def done(s: Sim) -> bool:
+        seq = s.vehicle.mission_progress().current_seq
+        if not current_seen or current_seen[-1] != seq:
+            current_seen.append(seq)
+        return s.vehicle.mission_progress().state == COMPLETE
+
+    assert reached_log(sim, done, 120.0) == [0, 1, 0, 1, 0, 1, 3]  # jumps are no reached items
+    assert current_seen == [0, 1, 2, 0, 1, 2, 0, 1, 2, 3, 4]
+    assert math.hypot(sim.p[0], sim.p[1] - 4.0) < 0.5
+    assert sim.vehicle.set_mission(items).accepted  # a new upload starts the counts again
+    assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
+    assert reached_log(sim, lambda s: s.vehicle.mission_progress().state == COMPLETE, 120.0) == [
+        0, 1, 0, 1, 0, 1, 3]
+
+
+def test_a_jump_to_itself_or_outside_the_mission_is_refused_and_the_mission_kept() -> None:
+    sim = Sim()
+    kept = (at(0, WP, 5.0, 0.0, 3.0),)
+    assert sim.vehicle.set_mission(kept).accepted
+    for target in (1, 2, -1):
+        outcome = sim.vehicle.set_mission((at(0, WP, 5.0, 0.0, 3.0), do(1, JUMP, jump_seq=target, jump_repeat=1)))
+        assert outcome.result == MavResult.DENIED
+        assert f"DO_JUMP item 1 jumps to {target}, not another item of 0..1" in outcome.reason
     assert sim.vehicle.mission_progress().total == 1

@@ -179,7 +179,22 @@ BAD_ITEMS = [
     ("takeoff to 0 m", dict(command=22, z=0.0), M.MAV_MISSION_INVALID_PARAM7),
     ("local frame for a DO item", dict(command=178, frame=M.MAV_FRAME_LOCAL_NED, p=(1.0, 3.0, -1.0, 0.0)),
      M.MAV_MISSION_UNSUPPORTED_FRAME),
+    ("jump target -1", dict(command=177, frame=MISSION_FRAME, p=(-1.0, 2.0, 0.0, 0.0)), M.MAV_MISSION_INVALID_PARAM1),
+    ("jump target 0.5", dict(command=177, frame=MISSION_FRAME, p=(0.5, 2.0, 0.0, 0.0)), M.MAV_MISSION_INVALID_PARAM1),
+    ("jump target NaN", dict(command=177, frame=MISSION_FRAME, p=(NAN, 2.0, 0.0, 0.0)), M.MAV_MISSION_INVALID_PARAM1),
+    ("jump repeat -1", dict(command=177, frame=MISSION_FRAME, p=(0.0, -1.0, 0.0, 0.0)), M.MAV_MISSION_INVALID_PARAM2),
+    ("jump repeat 70000", dict(command=177, frame=MISSION_FRAME, p=(0.0, 7e4, 0.0, 0.0)), M.MAV_MISSION_INVALID_PARAM2),
 ]
+
+
+def test_a_jump_item_reaches_the_vehicle_with_its_target_and_count_and_downloads_verbatim(h):
+    conn = h.client()
+    jump = item(1, 177, MISSION_FRAME, p=(0.0, 3.0, 0.0, 0.0), x=0, y=0, z=0.0)
+    assert upload(conn, [GOOD[0], jump])[0].type == M.MAV_MISSION_ACCEPTED
+    stored = h.vehicle.mission[1]
+    assert (stored.command, stored.jump_seq, stored.jump_repeat) == (177, 0, 3)
+    assert h.vehicle.mission[0].jump_seq == -1
+    assert same(download(conn)[1], jump)
 
 
 @pytest.mark.parametrize(("what", "changes", "result"), BAD_ITEMS, ids=[c[0] for c in BAD_ITEMS])
