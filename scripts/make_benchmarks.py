@@ -288,16 +288,16 @@ STATIC["seed001"] = """### Why the figures differ from the papers'
 - **`nftsmc-eso` vs Table 3.** Our readings of seed 001 are in `docs/seed001.md`. With Table 2's
   reaching gains (k1 = 0.2, k2 = 1 on x) the law asks for about 1.4 m/s^2 at the start, and its
   equivalent-control term `sig^(1/3)(e')` brakes as soon as the reference's own motion makes e'
-  negative, so x barely moves for the first second (x ISE 0.92 in 0-1 s, 0.53 in 1-2 s). The
-  readings tried so far (surface form, TD start, ISE against the raw reference or the TD
-  output, measured vs desired yaw in the extraction, exact derivatives) move x by at most ~10 %
-  or trade x for z (the literal product surface: x ~0.99, z ~5.0 on the paper model, i.e. the
-  z claim would fail instead). So on x the claim "within 2.5 x of Table 3" and "below PID" does
-  not hold; y and z hold.
+  negative, so x barely moves for the first second. An ideal one-axis double integrator with the
+  same law gives x 1.135. Feeding the position ESO the virtual input it issued (ADRC's `u`, so
+  the attitude loop's lag is estimated as a coupling term) brings the bench within 1 % of that.
+  With the applied thrust along the measured body axis it was 1.55: the slow Table 2 roll/pitch
+  law cost about 0.34 and the yaw slew about 0.08. x holds both claims, with little margin
+  (about 1.13 against 1.178 allowed and about 1.32 for PID). The literal product surface trades
+  x for z (x ~0.99, z ~5.0 on the paper model).
 - **The baselines** are tuned by one stated rule each (docs/seed001.md): PID and PD + ESO to
   reproduce their own Table 3 columns on the paper model, NFTSMC with Table 2's gains without
-  the observer. They are not detuned to make the proposed method win: the Table-3-calibrated PID
-  beats `nftsmc-eso` on x.
+  the observer. They are not detuned to make the proposed method win.
 """
 
 STATIC["seed000"] = """### Notes

@@ -38,23 +38,12 @@ def test_nftsmc_eso_beats_nftsmc_on_every_axis(ise):
         assert ise["nftsmc-eso"][axis] < ise["nftsmc"][axis], axis
 
 
-@pytest.mark.parametrize("axis", ["y", "z"])
+@pytest.mark.parametrize("axis", POSITION)
 def test_nftsmc_eso_beats_pid(ise, axis):
     assert ise["nftsmc-eso"][axis] < ise["pid"][axis]
 
 
-@pytest.mark.xfail(strict=True, reason="does not hold: the Table-3-calibrated PID wins on x "
-                   "(docs/benchmarks.md, seed 001 section)")
-def test_nftsmc_eso_beats_pid_on_x(ise):
-    assert ise["nftsmc-eso"]["x"] < ise["pid"]["x"]
-
-
-@pytest.mark.parametrize("axis", ["y", "z"])
+@pytest.mark.parametrize("axis", POSITION)
 def test_nftsmc_eso_within_factor_of_table3(ise, axis):
+    """x has the least margin (~1.13 vs 1.178 allowed, docs/seed001.md)."""
     assert ise["nftsmc-eso"][axis] <= TABLE3_FACTOR * TABLE3["nftsmc-eso"][axis]
-
-
-@pytest.mark.xfail(strict=True, reason="does not hold: x ISE ~1.55 > 2.5 x 0.4713 with Table 2's "
-                   "reaching gains (docs/benchmarks.md, seed 001 section)")
-def test_nftsmc_eso_within_factor_of_table3_on_x(ise):
-    assert ise["nftsmc-eso"]["x"] <= TABLE3_FACTOR * TABLE3["nftsmc-eso"]["x"]

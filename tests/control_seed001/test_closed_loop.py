@@ -35,26 +35,30 @@ def test_proposed_beats_nftsmc_and_pd_eso_on_every_axis(limited_flights, axis) -
     assert proposed < limited_flights["pd-eso"].ise[axis]
 
 
-@pytest.mark.parametrize("axis", ["y", "z"])
-def test_proposed_beats_pid_on_y_and_z(limited_flights, axis) -> None:
-    """On x the Table-3-calibrated PID wins (docs/seed001.md explains why)."""
+@pytest.mark.parametrize("axis", ["x", "y", "z"])
+def test_proposed_beats_pid_on_every_axis(limited_flights, axis) -> None:
     assert limited_flights["nftsmc-eso"].ise[axis] < limited_flights["pid"].ise[axis]
 
 
 def test_eso_estimates_the_lumped_disturbance_within_3_s(limited_flights) -> None:
-    """Position loop: within 5 % of d1's range from 3 s after start and after each change."""
+    """From 3 s after start and after each disturbance change (the paper: "within about 3 s"):
+    position loop within 5 % of d1's range, attitude loop RMS within 10 % of d4's range.
+
+    The position ESO is fed the virtual input its law issued, so its estimate holds the
+    attitude loop's realisation error too; the truth here is seed 001's D_x (realised input),
+    and the two agree once the attitude has caught up."""
     flight = limited_flights["nftsmc-eso"]
     onsets = (0.0, 10.0, 20.0, 30.0)
-    for k, t in enumerate(flight.t_s):
-        since = t - max(o for o in onsets if o <= t)
-        if since < 3.0:
+    settled = [t - max(o for o in onsets if o <= t) >= 3.0 for t in flight.t_s]
+    for k in range(len(flight.t_s)):
+        if not settled[k]:
             continue
         for i, name in enumerate(CHANNELS[:3]):
             assert abs(flight.disturbance_estimate[k][name] - flight.lumped_truth[k][i]) < 0.05
     for i, name in enumerate(CHANNELS[3:], start=3):
         squares = [
             (flight.disturbance_estimate[k][name] - flight.lumped_truth[k][i]) ** 2
-            for k, t in enumerate(flight.t_s)
-            if t >= 3.0
+            for k in range(len(flight.t_s))
+            if settled[k]
         ]
         assert math.sqrt(sum(squares) / len(squares)) < 0.04  # 10 % of d4's range

@@ -144,3 +144,32 @@ def test_shipped_gain_files_load() -> None:
     assert (gains.x.k1, gains.y.k1, gains.z.k1, gains.roll.k1, gains.yaw.k1) == (
         0.2, 0.4, 1.0, 40.0, 15.0)
     assert gains.sat_width == 0.2
+
+
+def test_position_eso_is_fed_the_virtual_input_the_law_issued() -> None:
+    """After the first update the position ESO's input is u = f_d R(phi_d, theta_d, psi_d) e3
+    of the law's own last command, whatever the plant applied (docs/seed001.md, ESO)."""
+    from fcsitl.control.seed001 import build_nftsmc_eso
+    from fcsitl.control.seed001.position import issued_force_ned
+    from fcsitl.control.types import AppliedWrench, StateEstimate, TrajectorySetpoint
+
+    from .paper_model import vehicle_model
+
+    model = vehicle_model(limits=True)
+    estimate = StateEstimate(0.0, (0.0, 1.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0),
+                             (0.0, 0.0, 0.0))
+    setpoint = TrajectorySetpoint(0.0, (1.0, 0.0, -2.0), (0.0, 0.5, -0.2), (-0.25, 0.0, 0.0),
+                                  math.pi / 3.0)
+    hover = AppliedWrench(model.mass_kg * model.gravity_m_s2, (0.0, 0.0, 0.0))
+    commands = []
+    for applied_second in (hover, AppliedWrench(0.0, (0.0, 0.0, 0.0))):
+        law = build_nftsmc_eso(model)[0]
+        law.reset(estimate)
+        first = law.update(0.001, estimate, setpoint, hover)
+        eso_x = law._esos[0]
+        z2_before = eso_x.z2
+        commands.append(law.update(0.001, estimate, setpoint, applied_second))
+        issued = issued_force_ned(first.thrust_N, first.roll_rad, first.pitch_rad, first.yaw_rad)
+        # z2' = z3 + b0 u (+ correction 0: y equals z1 on the unmoved estimate)
+        assert eso_x.z2 - z2_before == pytest.approx(0.001 * issued[0] / model.mass_kg, rel=1e-9)
+    assert commands[0] == commands[1]

@@ -4,8 +4,10 @@ law, then the paper's thrust/attitude extraction (extraction.py).
 Per NED axis i (e = r - y, seed 001's error sign):
     reference   r, r', r''  from a CascadeTD on the setpoint position (seed 001), or the
                 setpoint's own position/velocity/acceleration (TD absent; NaN -> 0)
-    estimation  y', D^      from a LinearESO fed the applied rotor force (seed 001), or the
-                measured velocity and D^ = 0 (observer absent)
+    estimation  y', D^      from a LinearESO fed the virtual input this law issued on its last
+                update (seed 001's u_i, after the extraction and its limits), or the
+                measured velocity and D^ = 0 (observer absent). How the attitude loop
+                realises u_i (tilt lag, heading error) is a coupling term, part of D.
     law         a = law.command(e, r' - y', r'')
     force       F_i = (a - D^_i - g*[i == z]) / b0_i          (seed 001's u_i = (1/b0)[...])
 Gravity is a known model term for every controller (drift of the z channel, never estimated).
@@ -30,9 +32,23 @@ from fcsitl.control.types import (
     AttitudeCommand,
     StateEstimate,
     TrajectorySetpoint,
+    Vec3,
 )
 
 AXES = ("x", "y", "z")
+
+
+def issued_force_ned(thrust_N: float, roll_rad: float, pitch_rad: float, yaw_rad: float) -> Vec3:
+    """Rotor force (N, NED) of an attitude command: -f (third column of R(phi, theta, psi)),
+    i.e. -(u_x, u_y, u_z) of seed 001 for the commanded f_d, phi_d, theta_d, psi_d."""
+    cr, sr = math.cos(roll_rad), math.sin(roll_rad)
+    cp, sp = math.cos(pitch_rad), math.sin(pitch_rad)
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    return (
+        -thrust_N * (cr * sp * cy + sr * sy),
+        -thrust_N * (cr * sp * sy - sr * cy),
+        -thrust_N * cr * cp,
+    )
 
 
 class Seed001PositionLaw:
@@ -56,6 +72,7 @@ class Seed001PositionLaw:
         self._disturbance = [0.0, 0.0, 0.0]
         self._sliding: dict[str, float] = {}
         self._reference = [0.0, 0.0, 0.0]
+        self._issued: tuple[float, float, float] | None = None
 
     def reset(self, estimate: StateEstimate) -> None:
         """Start observers on the estimate; the TDs start on the next setpoint."""
@@ -67,6 +84,7 @@ class Seed001PositionLaw:
         self._yaw.reset()
         self._disturbance = [0.0, 0.0, 0.0]
         self._sliding = {}
+        self._issued = None
 
     def update(
         self,
@@ -78,15 +96,18 @@ class Seed001PositionLaw:
         """One position-loop step -> thrust (N) and roll/pitch/yaw reference (rad)."""
         model = self._model
         gravity = model.gravity_m_s2
-        bz = body_z_axis_ned(estimate.quaternion_wxyz)
-        thrust = applied.thrust_N
+        issued = self._issued
+        if issued is None:  # first update: the applied thrust along the measured body axis
+            bz = body_z_axis_ned(estimate.quaternion_wxyz)
+            thrust = applied.thrust_N
+            issued = (-thrust * bz[0], -thrust * bz[1], -thrust * bz[2])
         force = [0.0, 0.0, 0.0]
         for i in range(3):
             y = estimate.position_ned_m[i]
             drift = gravity if i == 2 else 0.0
             eso = self._esos[i]
             if eso is not None:
-                eso.update(dt_s, y, -thrust * bz[i], drift)
+                eso.update(dt_s, y, issued[i], drift)
                 rate, disturbance = eso.z2, eso.z3
             else:
                 rate, disturbance = estimate.velocity_ned_m_s[i], 0.0
@@ -107,6 +128,7 @@ class Seed001PositionLaw:
             model.thrust_min_N,
             model.thrust_max_N,
         )
+        self._issued = issued_force_ned(thrust_cmd, roll, pitch, yaw)
         return AttitudeCommand(thrust_N=thrust_cmd, roll_rad=roll, pitch_rad=pitch, yaw_rad=yaw)
 
     def _reference_of(
