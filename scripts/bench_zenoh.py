@@ -12,6 +12,11 @@
    --repeats alternated pairs of the same hover: on_tick's time plus what it does not see (the
    sender thread's puts under the GIL, Zenoh's own threads, the subscriber process sharing
    the machine's cores).
+4. cpu_slowdown_pct: the same ratio in CPU seconds of this (the vehicle's) process, all its
+   threads: what Zenoh costs the vehicle whether or not a core is free, without the time the
+   loop waits for a core held by the subscriber process or by another program (a lockstep run
+   is CPU-bound; at real-time speed the loop sleeps between ticks). subscriber_cpu_s is the
+   subscriber process's CPU seconds during one flight, for the record.
 All count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
 as a real client would: a subscriber in the same process would compete for the GIL.
 Prints a summary, or one JSON object with --json.
@@ -22,6 +27,8 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -96,16 +103,33 @@ def _wait_route(publisher: zenoh.Publisher, timeout_s: float = 5.0) -> None:
         time.sleep(0.01)
 
 
-def flight_without_zenoh(seconds: float) -> float:
-    """Wall seconds of the same lockstep hover with Zenoh off."""
+def process_cpu_s() -> float:
+    """CPU seconds (user + system) of this process, all threads."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def child_cpu_s(pid: int) -> float:
+    """CPU seconds of a running child process (Linux /proc; 0 elsewhere)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def flight_without_zenoh(seconds: float) -> tuple[float, float]:
+    """(wall seconds, process CPU seconds) of the same lockstep hover with Zenoh off."""
     with tempfile.TemporaryDirectory() as tmp:
         config = ServiceConfig.model_validate({**_config(tmp).model_dump(), "zenoh": {"enabled": False}})
         script = FlightScript([ScriptAction(at_s=0.5, do="arm"), ScriptAction(at_s=1.0, do="takeoff")],
                               report=lambda _: None)
         runtime = VehicleRuntime(config, run_paths(config), script=script)
+        cpu = process_cpu_s()
         start = time.perf_counter()
         asyncio.run(runtime.run(asyncio.Event(), duration_s=seconds))
-        return time.perf_counter() - start
+        return time.perf_counter() - start, process_cpu_s() - cpu
 
 
 def flight(seconds: float) -> tuple[dict, VehicleSnapshot]:
@@ -118,15 +142,20 @@ def flight(seconds: float) -> tuple[dict, VehicleSnapshot]:
         assert runtime.telemetry is not None
         subscriber = Subscriber(runtime.zenoh_endpoints[0], "fcsitl/**")
         subscriber.go()
+        sub_cpu = child_cpu_s(subscriber.proc.pid)
+        cpu = process_cpu_s()
         start = time.perf_counter()
         asyncio.run(runtime.run(asyncio.Event(), duration_s=seconds))
         wall = time.perf_counter() - start
+        cpu = process_cpu_s() - cpu
+        sub_cpu = child_cpu_s(subscriber.proc.pid) - sub_cpu
         stats = runtime.telemetry.stats
         snapshot = runtime.vehicle.snapshot()
     return {
         "loop_overhead_pct": 100.0 * stats.busy_s / wall,
         "publish_us_per_msg": stats.busy_s / max(1, stats.published) * 1e6,
-        "flight_sim_s": seconds, "flight_wall_s": wall, "flight_published": stats.published,
+        "flight_sim_s": seconds, "flight_wall_s": wall, "flight_cpu_s": cpu,
+        "subscriber_cpu_s": sub_cpu, "flight_published": stats.published,
         "flight_received": subscriber.count(), "flight_errors": stats.errors,
         "flight_msgs_per_sim_s": stats.published / seconds,
     }, snapshot
@@ -158,13 +187,20 @@ def burst(seconds: float, snapshot: VehicleSnapshot) -> dict:
 def slowdown(seconds: float, repeats: int) -> dict:
     """Whole-loop cost of Zenoh: median wall time of the hover with Zenoh on (publishing to a
     subscriber process) and off, alternated `repeats` times."""
-    on, off = [], []
+    on, off, cpu_on, cpu_off = [], [], [], []
     for _ in range(repeats):
-        off.append(flight_without_zenoh(seconds))
-        on.append(flight(seconds)[0]["flight_wall_s"])
+        wall, cpu = flight_without_zenoh(seconds)
+        off.append(wall)
+        cpu_off.append(cpu)
+        flown = flight(seconds)[0]
+        on.append(flown["flight_wall_s"])
+        cpu_on.append(flown["flight_cpu_s"])
     wall_on, wall_off = statistics.median(on), statistics.median(off)
+    c_on, c_off = statistics.median(cpu_on), statistics.median(cpu_off)
     return {"loop_slowdown_pct": 100.0 * (wall_on - wall_off) / wall_on,
-            "wall_zenoh_on_s": wall_on, "wall_zenoh_off_s": wall_off}
+            "wall_zenoh_on_s": wall_on, "wall_zenoh_off_s": wall_off,
+            "cpu_slowdown_pct": 100.0 * (c_on - c_off) / c_on,
+            "cpu_zenoh_on_s": c_on, "cpu_zenoh_off_s": c_off}
 
 
 def main() -> None:

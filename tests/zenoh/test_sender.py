@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import queue
 import threading
 
 import zenoh
 
+import fcsitl.zenoh.sender as sender_module
 from fcsitl.zenoh.sender import BackgroundSender
 
 
@@ -61,3 +63,32 @@ def test_a_failing_put_is_counted_and_the_next_one_still_goes_out():
         sender.submit(publisher, data)  # type: ignore[arg-type]
     sender.close()
     assert publisher.received == [b"a", b"b"] and sender.failed == 1
+
+
+def test_the_thread_is_woken_only_when_parked_and_drains_a_stream_in_bursts(monkeypatch):
+    wakes = []
+
+    class CountingQueue(queue.SimpleQueue):
+        def put(self, item, block=True, timeout=None):
+            wakes.append(item)
+            super().put(item, block, timeout)
+
+    monkeypatch.setattr(sender_module.queue, "SimpleQueue", CountingQueue)
+    publisher = RecordingPublisher()
+    publisher.gate.set()
+    sender = BackgroundSender(coalesce_s=0.5)
+    for i in range(200):  # a lockstep-like stream: far faster than one drain per coalesce_s
+        sender.submit(publisher, str(i).encode())  # type: ignore[arg-type]
+    sender.close()
+    assert publisher.received == [str(i).encode() for i in range(200)]
+    assert len(wakes) <= 3  # not one per sample (close() adds one)
+
+
+def test_a_sample_after_an_idle_spell_goes_out_without_waiting_for_the_coalescing_period():
+    publisher = RecordingPublisher()
+    publisher.gate.set()
+    sender = BackgroundSender(coalesce_s=5.0)
+    sender.submit(publisher, b"first")  # type: ignore[arg-type]
+    assert publisher.entered.wait(2.0)  # sent at once: the thread had not drained before
+    sender.close()
+    assert publisher.received == [b"first"]
