@@ -23,6 +23,7 @@ from fcsitl.mavlink.mission_items import WireItem
 WPL_HEADER = "QGC WPL 110"
 GLOBAL_FRAMES = frozenset({0, 3, 5, 6, 10, 11})  # MAV_FRAME_GLOBAL* (x/y are lat/lon)
 NAN = math.nan
+DO_JUMP = 177  # param1: the target (doJumpId in .plan, WPL row index in WPL, seq on the wire)
 
 
 class MissionFileError(ValueError):
@@ -74,6 +75,7 @@ def read_plan(text: str) -> tuple[list[PlanItem], list[str]]:
     if not isinstance(raw_items, list):
         raise MissionFileError("mission.items must be a list")
     items = []
+    jump_ids: dict[object, int] = {}  # doJumpId -> item index (the seq it is uploaded with)
     for index, raw in enumerate(raw_items):
         where = f"mission.items[{index}]"
         if not isinstance(raw, dict):
@@ -93,13 +95,30 @@ def read_plan(text: str) -> tuple[list[PlanItem], list[str]]:
         if not isinstance(command, int) or not isinstance(frame, int):
             raise MissionFileError(f"{where}: command and frame must be integers")
         values = tuple(_number(v, f"{where}.params[{i}]") for i, v in enumerate(params))
+        jump_ids[raw.get("doJumpId", index + 1)] = index
         items.append(PlanItem(command, frame, values, bool(raw.get("autoContinue", True))))  # type: ignore[arg-type]
+    items = [_jump_target_of_plan(item, jump_ids, f"mission.items[{i}]") for i, item in enumerate(items)]
     notes = []
     for key, inner in (("geoFence", ("circles", "polygons")), ("rallyPoints", ("points",))):
         section = doc.get(key)
         if isinstance(section, dict) and any(section.get(k) for k in inner):
             notes.append(f"{key} in the plan ignored (fence/rally are not supported)")
     return items, notes
+
+
+def _with_jump_target(item: PlanItem, target: float) -> PlanItem:
+    return PlanItem(item.command, item.frame, (target, *item.params[1:]), item.autocontinue)  # type: ignore[arg-type]
+
+
+def _jump_target_of_plan(item: PlanItem, jump_ids: dict[object, int], where: str) -> PlanItem:
+    """A .plan DO_JUMP names its target by doJumpId (QGC); the vehicle wants the item's seq."""
+    if item.command != DO_JUMP:
+        return item
+    target = item.params[0]
+    key = int(target) if math.isfinite(target) and target == int(target) else target
+    if key not in jump_ids:
+        raise MissionFileError(f"{where}: DO_JUMP to doJumpId {target:g}, which no item has")
+    return _with_jump_target(item, float(jump_ids[key]))
 
 
 def read_wpl(text: str) -> list[PlanItem]:
@@ -120,7 +139,10 @@ def read_wpl(text: str) -> list[PlanItem]:
             raise MissionFileError(f"line {number}: bad number in {line!r}") from None
         if index == 0:
             continue
-        items.append(PlanItem(command, frame, params, bool(autocontinue)))  # type: ignore[arg-type]
+        item = PlanItem(command, frame, params, bool(autocontinue))  # type: ignore[arg-type]
+        if command == DO_JUMP:  # its target counts the home row as 0; seqs start after it
+            item = _with_jump_target(item, params[0] - 1.0)
+        items.append(item)
     return items
 
 
@@ -136,6 +158,14 @@ def _json_value(value: float) -> float | None:
     return None if math.isnan(value) else value
 
 
+def _file_params(item: PlanItem) -> tuple[float, ...]:
+    """Params as both file formats store them: a DO_JUMP's target is seq + 1 (in a .plan the
+    target's doJumpId, in WPL its row, the home row being 0)."""
+    if item.command != DO_JUMP:
+        return item.params
+    return (item.params[0] + 1.0, *item.params[1:])
+
+
 def write_plan(items: list[PlanItem], home: tuple[float, float, float]) -> str:
     """A QGC .plan document; `home` = (lat deg, lon deg, alt m AMSL)."""
     mission_items = [
@@ -145,7 +175,7 @@ def write_plan(items: list[PlanItem], home: tuple[float, float, float]) -> str:
             "command": item.command,
             "doJumpId": index + 1,
             "frame": item.frame,
-            "params": [_json_value(v) for v in item.params],
+            "params": [_json_value(v) for v in _file_params(item)],
         }
         for index, item in enumerate(items)
     ]
@@ -171,7 +201,7 @@ def write_plan(items: list[PlanItem], home: tuple[float, float, float]) -> str:
 def write_wpl(items: list[PlanItem], home: tuple[float, float, float]) -> str:
     """A QGC WPL 110 file with `home` as line index 0."""
     rows = [(0, 0, 16, (0.0, 0.0, 0.0, 0.0, *home), True)]
-    rows += [(item.frame, 0, item.command, item.params, item.autocontinue) for item in items]
+    rows += [(item.frame, 0, item.command, _file_params(item), item.autocontinue) for item in items]
     lines = [WPL_HEADER]
     for index, (frame, current, command, params, autocontinue) in enumerate(rows):
         values = "\t".join(f"{v:.8f}" for v in params)

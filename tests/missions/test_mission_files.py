@@ -75,3 +75,32 @@ def test_complex_items_and_malformed_files_are_refused_clearly(tmp_path):
     ):
         with pytest.raises(MissionFileError, match=match):
             (read_plan if text.startswith("{") else read_wpl)(text)
+
+
+def _plan_with_jump(jump_id_of_target: int, ids: tuple[int, int, int] = (1, 2, 3)) -> str:
+    """A QGC-style plan: two waypoints and a DO_JUMP naming its target by doJumpId."""
+    wp = {"type": "SimpleItem", "autoContinue": True, "command": 16, "frame": 3}
+    items = [
+        {**wp, "doJumpId": ids[0], "params": [0, 0, 0, None, 47.3978, 8.5456, 10]},
+        {**wp, "doJumpId": ids[1], "params": [0, 0, 0, None, 47.3980, 8.5460, 10]},
+        {"type": "SimpleItem", "autoContinue": True, "command": 177, "frame": 2, "doJumpId": ids[2],
+         "params": [jump_id_of_target, 3, 0, 0, 0, 0, 0]},
+    ]
+    return json.dumps({"fileType": "Plan", "mission": {"items": items}})
+
+
+def test_a_do_jump_target_is_a_seq_on_the_wire_and_a_doJumpId_or_wpl_row_in_files():
+    items, _ = read_plan(_plan_with_jump(1))  # QGC: jump to the first waypoint
+    assert items[2].params[:2] == (0.0, 3.0)
+    wire = [to_wire(item, seq) for seq, item in enumerate(items)]
+    assert wire[2].params[0] == 0.0  # the seq of the first waypoint, as PX4 takes it
+    written = json.loads(write_plan(items, HOME))["mission"]["items"]
+    assert written[2]["params"][0] == written[0]["doJumpId"] == 1
+    assert same_items(read_plan(write_plan(items, HOME))[0], items)
+    # ids need not be 1..n: the target is found by its doJumpId
+    assert read_plan(_plan_with_jump(7, ids=(7, 9, 11)))[0][2].params[0] == 0.0
+    with pytest.raises(MissionFileError, match=r"items\[2\]: DO_JUMP to doJumpId 5, which no item has"):
+        read_plan(_plan_with_jump(5))
+    wpl = write_wpl(items, HOME)
+    assert wpl.splitlines()[4].split("\t")[3:5] == ["177", "1.00000000"]  # header, home row 0, then rows 1..3; target row 1
+    assert same_items(read_wpl(wpl), items)
