@@ -15,7 +15,8 @@ walrus); any other call is left as it is.
 g is folded the same way, its locals renamed, its parameters replaced by the argument
 expressions and its final `return` assigned to the target, element by element where both are
 tuples, so a chain of stages (an RK4 step) becomes one straight-line function with no calls
-and no intermediate tuples. The result computes the same
+and no intermediate tuples (a parameter that only ever appears unpacked, e.g. RK4's input
+tuple, is unpacked once: such parameters must be tuples). The result computes the same
 numbers for finite inputs (the fold drops NaN/inf propagation through zero terms) at a
 fraction of the cost. Non-float free variables (functions, arrays) are left as names.
 """
@@ -169,12 +170,31 @@ def _unpacked_names(stmt: ast.stmt) -> tuple[str, list[str]] | None:
     return stmt.value.id, names
 
 
+def _only_unpacked_parameters(function: ast.FunctionDef) -> set[str]:
+    """Parameters whose every use in the body is as the whole value of `t1, t2, ... = p`
+    (never stored, subscripted, passed on or called): unpacking one again gives the same names."""
+    params = {a.arg for a in (*function.args.posonlyargs, *function.args.args, *function.args.kwonlyargs)}
+    uses = {p: 0 for p in params}
+    for node in ast.walk(function):
+        if isinstance(node, ast.Name) and node.id in uses:
+            uses[node.id] += 1
+    unpackings = {p: 0 for p in params}
+    for stmt in function.body:
+        unpacking = _unpacked_names(stmt)
+        if unpacking is not None and unpacking[0] in unpackings:
+            unpackings[unpacking[0]] += 1
+    return {p for p in params if uses[p] and uses[p] == unpackings[p]}
+
+
 def _propagate_copies(function: ast.FunctionDef) -> None:
     """In straight-line code, drop copies `a = b` and read b where a was read; a copy is
-    written back just before b is reassigned. A repeated unpacking `a1, a2 = u` of a tuple
-    name unpacked before (u and the earlier targets unchanged since) becomes copies too."""
+    written back just before b is reassigned. A repeated unpacking `a1, a2 = u` of a
+    parameter used only in such unpackings (`_only_unpacked_parameters`; the earlier targets
+    unchanged since) becomes copies too. Precondition: such a parameter is a tuple (an
+    iterator would be exhausted by the first unpacking; a list could be changed by a call)."""
     if not all(isinstance(stmt, ast.Assign | ast.Return) for stmt in function.body):
         return
+    reunpackable = _only_unpacked_parameters(function)
     alias: dict[str, str] = {}
     unpacked: dict[str, list[str]] = {}  # tuple name -> the names it was unpacked into
     body: list[ast.stmt] = []
@@ -195,7 +215,7 @@ def _propagate_copies(function: ast.FunctionDef) -> None:
                 alias[stmt.targets[0].id] = stmt.value.id
             continue
         unpacking = _unpacked_names(stmt)
-        if unpacking is not None:
+        if unpacking is not None and unpacking[0] in reunpackable:
             source, names = unpacking
             earlier = unpacked.get(source)
             if earlier is not None and len(earlier) == len(names):

@@ -135,7 +135,6 @@ class Vehicle:
         self._fast_ticks = 0
         self._reference: TrajectorySetpoint | AttitudeCommand | None = None
         self._t_full_s: float | None = None
-        self._health_inputs: VehicleInputs | None = None  # _telemetry_health's cache
         self._health_key: tuple = ()
         self._health: SensorHealth | None = None
         self._params = params
@@ -597,19 +596,21 @@ class Vehicle:
 
     def _telemetry_health(self, inputs: VehicleInputs | None) -> SensorHealth:
         """The inputs' sensor health with prearm_ok from the pre-arm checks, re-evaluated when
-        the inputs, the estimate's validity or termination change and at least every
-        PREARM_TELEMETRY_PERIOD_S of sim time (arming itself always runs the checks afresh)."""
-        key = (math.floor(self._t_s / PREARM_TELEMETRY_PERIOD_S), self._estimate_valid,
-               self._commander.terminated)
-        if inputs is self._health_inputs and key == self._health_key and self._health is not None:
-            return self._health
+        a sensor's health, the GPS fix, the estimate's validity, the failsafe, landing or
+        termination change and at least every PREARM_TELEMETRY_PERIOD_S of sim time (battery
+        level and geofence, which change gradually; arming itself always runs the checks afresh)."""
         health = inputs.health if inputs is not None else SensorHealth()
+        key = (math.floor(self._t_s / PREARM_TELEMETRY_PERIOD_S), self._estimate_valid,
+               self._commander.terminated, health, self._gps_ok(), self._fs_state.active,
+               self._land.landed)
+        if key == self._health_key and self._health is not None:
+            return self._health
         prearm_ok = not self._commander.terminated and (
             prearm_failure(self._arming_context(), self._params) is None
         )
         if health.prearm_ok != prearm_ok:
             health = health._replace(prearm_ok=prearm_ok)
-        self._health_inputs, self._health_key, self._health = inputs, key, health
+        self._health_key, self._health = key, health
         return health
 
     def snapshot(self) -> VehicleSnapshot:

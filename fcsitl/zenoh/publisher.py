@@ -1,7 +1,9 @@
 """Publish one vehicle's telemetry keys on sim time and answer its queryables.
 
 Called from the control loop at the ticks where something is due (`wants_tick`: a periodic
-key, the status look every 20 ms of sim time, a fault edge or a change of the fault set). Per published sample: build the payload document
+key, a fault edge, a change of the fault set, or the status look, made at each of those ticks
+and at least every CHANGE_CHECK_PERIOD_S of sim time: with the default 20 Hz `state` the looks
+ride on its ticks and cost no tick of their own). Per published sample: build the payload document
 (fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
 put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
 the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
@@ -20,6 +22,7 @@ from typing import Protocol
 import zenoh
 
 from fcsitl.control.base import FlightController
+from fcsitl.vehicle.interface import VehicleSnapshot
 from fcsitl.vehicle.vehicle import Vehicle
 from fcsitl.zenoh.payloads import InfoPayload, ParamsPayload
 from fcsitl.zenoh.samples import (
@@ -40,7 +43,7 @@ from sim.types import TruthState
 logger = logging.getLogger(__name__)
 JSON = zenoh.Encoding.APPLICATION_JSON
 KEYS = ("state", "status", "control", "observer", "faults", "truth")
-CHANGE_CHECK_PERIOD_S = 0.02  # status change detection period (sim s): the supervisory logic's 50 Hz
+CHANGE_CHECK_PERIOD_S = 0.05  # longest sim time (s) between two looks for a status change
 
 
 class TelemetrySource(Protocol):
@@ -106,19 +109,19 @@ class TelemetryPublisher:
         return t_s >= self.next_due_s or self._source.plant.faults.version != self._faults_version
 
     def on_tick(self, t_s: float, truth: TruthState) -> None:
-        """Publish the keys due at sim time `t_s`; status when it changed (looked at every
-        CHANGE_CHECK_PERIOD_S of sim time) and faults when they changed (at the tick of each
-        fault edge and of each change to the fault set)."""
+        """Publish the keys due at sim time `t_s`; status when it changed (looked at on every
+        call, which comes at least every CHANGE_CHECK_PERIOD_S of sim time) and faults when
+        they changed (at the tick of each fault edge and of each change to the fault set)."""
         start = time.perf_counter()
         self.t_s = t_s
         due = self._schedule.due(t_s)
-        if t_s + 1e-9 >= self._next_change_check_s:
-            self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
-            status_sig = self._status_now()
-            if status_sig != self._status_signature:
-                self._status_signature = status_sig
-                if "status" not in due:
-                    due.append("status")
+        self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
+        snapshot = self._source.vehicle.snapshot()  # cached by the vehicle for this tick
+        status_sig = self._status_now(snapshot)
+        if status_sig != self._status_signature:
+            self._status_signature = status_sig
+            if "status" not in due:
+                due.append("status")
         faults = self._source.plant.faults
         if faults.version != self._faults_version or t_s + 1e-9 >= self._next_fault_edge_s:
             self._faults_version = faults.version
@@ -132,15 +135,14 @@ class TelemetryPublisher:
                 if "faults" not in due:
                     due.append("faults")
         for key in due:
-            self._publish(key, t_s, truth)
+            self._publish(key, t_s, snapshot, truth)
         self.next_due_s = min(self._schedule.earliest_s, self._next_change_check_s,
                               self._next_fault_edge_s) - 1e-9
         self.stats.busy_s += time.perf_counter() - start
 
-    def _status_now(self) -> tuple:
-        v = self._source.vehicle
-        fs = v.failsafe_state
-        return (v.armed, v.effective_mode(), v.landed_state(), fs.action, fs.cause)
+    def _status_now(self, snapshot: VehicleSnapshot) -> tuple:
+        fs = self._source.vehicle.failsafe_state
+        return (snapshot.armed, snapshot.mode, snapshot.landed_state, fs.action, fs.cause)
 
     def _faults_now(self, t_s: float) -> tuple:
         faults = self._source.plant.faults
@@ -148,13 +150,12 @@ class TelemetryPublisher:
             return (faults.version,)
         return (faults.version, *(f.active(t_s) for _, f in faults.items()))
 
-    def _payload(self, key: str, t_s: float, truth: TruthState) -> Document:
+    def _payload(self, key: str, t_s: float, snapshot: VehicleSnapshot, truth: TruthState) -> Document:
         src, name = self._source, self.vehicle
         if key == "truth":
             return truth_payload(name, truth)
         if key == "faults":
             return faults_payload(name, t_s, src.plant.faults.items())
-        snapshot = src.vehicle.snapshot()
         if key == "state":
             return state_payload(name, snapshot)
         if key == "status":
@@ -164,9 +165,9 @@ class TelemetryPublisher:
                                    src.controller.applied())
         return observer_payload(name, src.controller_name, snapshot.t_s, snapshot.internals)
 
-    def _publish(self, key: str, t_s: float, truth: TruthState) -> None:
+    def _publish(self, key: str, t_s: float, snapshot: VehicleSnapshot, truth: TruthState) -> None:
         try:
-            data = encode(self._payload(key, t_s, truth))
+            data = encode(self._payload(key, t_s, snapshot, truth))
         except ValueError:
             self.stats.errors += 1
             if self.stats.errors == 1:

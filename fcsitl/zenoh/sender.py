@@ -11,9 +11,9 @@ Wake-ups are what cost the loop, not the puts themselves: waking the thread once
 wake in turn) preempted the loop thread ~1400 times in a 20 s lockstep hover and cost it
 ~2x the time of on_tick itself (scripts/bench_zenoh.py, loop_slowdown_pct). So the thread is
 woken only when it is parked (it found nothing to send), and it drains at most once every
-`coalesce_s` of wall time: at real-time speed every sample still goes out at once (samples are
-tens of ms apart), while a lockstep run sends its samples in a few dozen bursts a second.
-A sample waits at most `coalesce_s` (wall) in the queue.
+`coalesce_s` of wall time: at real-time speed and the default rates (samples tens of ms apart)
+a sample mostly goes out at once, while a lockstep run sends its samples in a few dozen bursts
+a second. A sample waits at most `coalesce_s` (wall) in the queue; `close()` cuts the wait short.
 """
 
 from __future__ import annotations
@@ -67,7 +67,10 @@ class BackgroundSender:
                 self._parked = False
             wait_s = self.coalesce_s - (time.perf_counter() - last_drain)
             if wait_s > 0.0 and not self._closing:
-                time.sleep(wait_s)
+                try:  # woken early only by close() (or a stale wake-up: one early drain)
+                    self._wake.get(timeout=wait_s)
+                except queue.Empty:
+                    pass
             last_drain = time.perf_counter()
             closing = self._closing  # read before draining: all that close() follows is queued
             self._drain()

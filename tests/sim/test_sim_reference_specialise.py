@@ -134,35 +134,62 @@ def _unpacking_counts(fn) -> int:
     return seen[0]
 
 
+def _unpacking_cases():
+    """Callers of a closure that unpacks its tuple argument: `twice` with the tuple unchanged,
+    `reassigned`, `stored` and `passed` with it rebound, changed in place or passed on."""
+    gain = 3.0
+
+    def stage(y, u):
+        a, b = u
+        return y * gain + a - b
+
+    def flip(values):
+        values.reverse()
+        return 0.0
+
+    def twice(y, u):
+        y1 = stage(y, u)
+        y2 = stage(y1, u)
+        return y1 + y2
+
+    def reassigned(y, u):
+        a, b = u
+        u = (b, a)  # the tuple changes: the second unpacking must read the new one
+        c, d = u
+        a = a + 1.0  # an earlier target changes: later reads keep their own values
+        return a * 7.0 + b * 5.0 + c * 3.0 + d
+
+    def stored(y, u):
+        y1 = stage(y, u)
+        u[0] = y1  # a list changed in place: the second unpacking must see it
+        y2 = stage(y1, u)
+        return y1 + y2
+
+    def passed(y, u):
+        y1 = stage(y, u)
+        z = flip(u)  # a call may change it
+        y2 = stage(y1, u)
+        return y1 + y2 + z
+
+    return twice, reassigned, stored, passed
+
+
 def test_an_unchanged_tuple_is_unpacked_once_and_reassignments_are_followed():
-    def make():
-        gain = 3.0
-
-        def stage(y, u):
-            a, b = u
-            return y * gain + a - b
-
-        def twice(y, u):
-            y1 = stage(y, u)
-            y2 = stage(y1, u)
-            return y1 + y2
-
-        def reassigned(y, u):
-            a, b = u
-            u = (b, a)  # the tuple changes: the second unpacking must read the new one
-            c, d = u
-            a = a + 1.0  # an earlier target changes: later reads keep their own values
-            return a * 7.0 + b * 5.0 + c * 3.0 + d
-
-        return twice, reassigned
-
-    twice, reassigned = make()
+    twice, reassigned, _, _ = _unpacking_cases()
     assert _unpacking_counts(twice) == 1
     assert _unpacking_counts(reassigned) == 2
     folded_twice, folded_reassigned = specialise(twice), specialise(reassigned)
     for y, u in ((1.0, (2.0, 0.5)), (-3.0, (0.25, 4.0))):
         assert folded_twice(y, u) == twice(y, u)
         assert folded_reassigned(y, u) == reassigned(y, u)
+
+
+def test_a_tuple_parameter_changed_in_place_or_passed_on_is_unpacked_again():
+    for fn in _unpacking_cases()[2:]:
+        assert _unpacking_counts(fn) == 2
+        folded = specialise(fn)
+        for y, u in ((1.0, (2.0, 0.5)), (-3.0, (0.25, 4.0))):
+            assert folded(y, list(u)) == fn(y, list(u))
 
 
 def _closures():

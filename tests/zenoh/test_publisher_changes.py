@@ -1,5 +1,5 @@
 """The publisher sees every fault edge and fault-set change at its tick, even between periodic
-samples and even for a fault shorter than the status look (20 ms); status changes show within
+samples and even for a fault shorter than the status look (50 ms); status changes show within
 that look. A real Zenoh session on loopback; the puts are recorded instead of sent."""
 
 from __future__ import annotations
@@ -28,6 +28,13 @@ class Recorder:
         pass
 
 
+def _vehicle(armed: bool, landed_state: str) -> SimpleNamespace:
+    """What the publisher reads of a vehicle; its snapshot follows changes to `armed`."""
+    vehicle = SimpleNamespace(failsafe_state=SimpleNamespace(action=0, cause=None), armed=armed)
+    vehicle.snapshot = lambda: SimpleNamespace(armed=vehicle.armed, mode="HOLD", landed_state=landed_state)
+    return vehicle
+
+
 def _publisher(faults: FaultSet, vehicle: SimpleNamespace):
     opened = open_session(ZenohConfig(listen=["tcp/127.0.0.1:0"]), 0)
     assert opened.session is not None, opened.warnings
@@ -52,10 +59,9 @@ def _fly(publisher: TelemetryPublisher, seconds: float, on_tick=lambda t: None) 
 def test_a_fault_shorter_than_the_status_look_is_published_at_both_edges(monkeypatch):
     fault = Fault(unit=FaultUnit.MOTOR, instance=1, type=FaultType.OFF, start_s=1.003, end_s=1.011)
     faults = FaultSet([fault])
-    vehicle = SimpleNamespace(failsafe_state=SimpleNamespace(action=0, cause=None), armed=True,
-                              effective_mode=lambda: "HOLD", landed_state=lambda: "IN_AIR")
+    vehicle = _vehicle(armed=True, landed_state="IN_AIR")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {
         "t_s": t, "active": [f.active(t) for _, f in faults.items()]})
     try:
         _fly(publisher, 2.0)
@@ -68,10 +74,9 @@ def test_a_fault_shorter_than_the_status_look_is_published_at_both_edges(monkeyp
 
 def test_a_fault_added_between_samples_is_published_at_the_next_tick(monkeypatch):
     faults = FaultSet()
-    vehicle = SimpleNamespace(failsafe_state=SimpleNamespace(action=0, cause=None), armed=True,
-                              effective_mode=lambda: "HOLD", landed_state=lambda: "IN_AIR")
+    vehicle = _vehicle(armed=True, landed_state="IN_AIR")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {"t_s": t, "count": len(faults)})
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {"t_s": t, "count": len(faults)})
 
     def inject(t: float) -> None:
         if abs(t - 0.5) < 1e-9:
@@ -87,10 +92,9 @@ def test_a_fault_added_between_samples_is_published_at_the_next_tick(monkeypatch
 
 def test_a_status_change_is_published_within_the_look_period(monkeypatch):
     faults = FaultSet()
-    vehicle = SimpleNamespace(failsafe_state=SimpleNamespace(action=0, cause=None), armed=False,
-                              effective_mode=lambda: "HOLD", landed_state=lambda: "ON_GROUND")
+    vehicle = _vehicle(armed=False, landed_state="ON_GROUND")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {"t_s": t, "armed": vehicle.armed})
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {"t_s": t, "armed": vehicle.armed})
 
     def arm(t: float) -> None:
         if abs(t - 0.3) < 1e-9:

@@ -76,7 +76,7 @@ def test_the_thread_is_woken_only_when_parked_and_drains_a_stream_in_bursts(monk
     monkeypatch.setattr(sender_module.queue, "SimpleQueue", CountingQueue)
     publisher = RecordingPublisher()
     publisher.gate.set()
-    sender = BackgroundSender(coalesce_s=0.5)
+    sender = BackgroundSender(coalesce_s=5.0)
     for i in range(200):  # a lockstep-like stream: far faster than one drain per coalesce_s
         sender.submit(publisher, str(i).encode())  # type: ignore[arg-type]
     sender.close()
@@ -92,3 +92,25 @@ def test_a_sample_after_an_idle_spell_goes_out_without_waiting_for_the_coalescin
     assert publisher.entered.wait(2.0)  # sent at once: the thread had not drained before
     sender.close()
     assert publisher.received == [b"first"]
+
+
+def test_close_cuts_a_coalescing_wait_short_and_sends_what_is_queued(monkeypatch):
+    waiting = threading.Event()
+
+    class WatchedQueue(queue.SimpleQueue):
+        def get(self, block=True, timeout=None):
+            if timeout is not None:
+                waiting.set()  # the thread is in its coalescing wait
+            return super().get(block, timeout)
+
+    monkeypatch.setattr(sender_module.queue, "SimpleQueue", WatchedQueue)
+    publisher = RecordingPublisher()
+    publisher.gate.set()
+    sender = BackgroundSender(coalesce_s=60.0)
+    sender.submit(publisher, b"first")  # type: ignore[arg-type]
+    assert publisher.entered.wait(2.0)  # drained at once; the next drain is due in 60 s
+    sender.submit(publisher, b"second")  # type: ignore[arg-type]
+    assert waiting.wait(5.0)
+    sender.close(timeout_s=10.0)
+    assert not sender._thread.is_alive()  # it did not sit out the 60 s
+    assert publisher.received == [b"first", b"second"]
