@@ -13,7 +13,9 @@ leg object means "retarget"). Items complete in order, at most one per tick:
   touchdown. NAV_RETURN_TO_LAUNCH: the RETURN behaviour; done on touchdown;
 - NAV_DELAY: brake, wait `hold_s`. DO_CHANGE_SPEED: a cruise-speed change (`take_speed_change`);
 - DO_JUMP: the next item is `jump_seq`, `jump_repeat` times (counted per DO_JUMP item); then
-  the mission goes on past it. A jump is no reached item; the counts restart with the mission;
+  the mission goes on past it. Jumps are followed in the tick that arrives at them (at most
+  MAX_JUMPS_PER_TICK in a row; a longer chain goes on next tick), so a DO_JUMP is never the
+  item flown. A jump is no reached item; the counts restart with the mission;
 - any other command: skipped.
 After the last item the mission is COMPLETE and the last leg is held (on the ground the vehicle
 idles); `begin` on the ground after completion restarts from item 0. autocontinue=False stops
@@ -35,6 +37,7 @@ from fcsitl.vehicle.params import param
 C = MissionCommand
 POSITION_COMMANDS = frozenset({C.NAV_WAYPOINT, C.NAV_LOITER_TIME, C.NAV_TAKEOFF, C.NAV_LAND})
 LAND_GOTO_RADIUS_M = 1.0  # NAV_LAND with a position: descend once this close horizontally
+MAX_JUMPS_PER_TICK = 10  # DO_JUMPs followed in one tick; a cycle of jumps cannot stall a tick
 
 # MISSION_STATE values (common.xml)
 NO_MISSION, NOT_STARTED, ACTIVE, PAUSED, COMPLETE = 1, 2, 3, 4, 5
@@ -196,7 +199,10 @@ class MissionExecutor:
             self._takeoff_leg = None
         if self.complete or self._waiting:
             return self._hold_leg(position_ned_m)
+        self._resolve_jumps()
         item = self.items[self.current]
+        if self.complete or item.command == C.DO_JUMP:  # the end, or a chain longer than a tick's
+            return self._hold_leg(position_ned_m)
         if not self._entered:
             self._enter(item, t_s, position_ned_m, params)
         if self._done(item, t_s, position_ned_m, landed, params):
@@ -280,17 +286,27 @@ class MissionExecutor:
 
     def _finish(self, item: PlannedItem) -> None:
         self._entered = False
-        if item.command == C.DO_JUMP:
-            taken = self._jumps_taken.get(item.seq, 0)
-            if taken < item.jump_repeat:
-                self._jumps_taken[item.seq] = taken + 1
-                self.current = item.jump_seq
-                return
-        else:
-            self.reached_seq = item.seq
-            self.reached_count += 1
-            self._waiting = not item.autocontinue
+        self.reached_seq = item.seq
+        self.reached_count += 1
+        self._waiting = not item.autocontinue
+        self._advance()
+        self._resolve_jumps()
+
+    def _advance(self) -> None:
         if self.current + 1 >= len(self.items):
             self.complete = True
         else:
             self.current += 1
+
+    def _resolve_jumps(self) -> None:
+        """Follow the DO_JUMPs at `current` (at most MAX_JUMPS_PER_TICK) to an item to fly."""
+        for _ in range(MAX_JUMPS_PER_TICK):
+            item = self.items[self.current]
+            if self.complete or item.command != C.DO_JUMP:
+                return
+            taken = self._jumps_taken.get(item.seq, 0)
+            if taken < item.jump_repeat:
+                self._jumps_taken[item.seq] = taken + 1
+                self.current = item.jump_seq
+            else:
+                self._advance()

@@ -174,12 +174,46 @@ def test_do_jump_repeats_its_loop_then_goes_on_and_restarts_with_the_mission() -
         return s.vehicle.mission_progress().state == COMPLETE
 
     assert reached_log(sim, done, 120.0) == [0, 1, 0, 1, 0, 1, 3]  # jumps are no reached items
-    assert current_seen == [0, 1, 2, 0, 1, 2, 0, 1, 2, 3, 4]
+    assert current_seen == [0, 1, 0, 1, 0, 1, 3, 4]  # a DO_JUMP is never current in flight; 4 = the end
     assert math.hypot(sim.p[0], sim.p[1] - 4.0) < 0.5
     assert sim.vehicle.set_mission(items).accepted  # a new upload starts the counts again
     assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
     assert reached_log(sim, lambda s: s.vehicle.mission_progress().state == COMPLETE, 120.0) == [
         0, 1, 0, 1, 0, 1, 3]
+
+
+def _fly_jump_chain(repeat: int) -> tuple[list[int], list[int]]:
+    """(reached seqs, current seqs seen) of WP 0, JUMP 1 -> 2, JUMP 2 -> 1, WP 3 (both `repeat`)."""
+    sim = Sim()
+    sim.arm_and_takeoff()
+    items = (
+        at(0, WP, 4.0, 0.0, 3.0, acceptance_radius_m=0.5),
+        do(1, JUMP, jump_seq=2, jump_repeat=repeat),
+        do(2, JUMP, jump_seq=1, jump_repeat=repeat),
+        at(3, WP, 0.0, 4.0, 3.0, acceptance_radius_m=0.5),
+    )
+    assert sim.vehicle.set_mission(items).accepted
+    assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
+    current_seen: list[int] = []
+
+    def done(s: Sim) -> bool:
+        current_seen.append(s.vehicle.mission_progress().current_seq)
+        return s.vehicle.mission_progress().state == COMPLETE
+
+    reached = reached_log(sim, done, 120.0)
+    assert math.hypot(sim.p[0], sim.p[1] - 4.0) < 0.5
+    return reached, [seq for i, seq in enumerate(current_seen) if i == 0 or current_seen[i - 1] != seq]
+
+
+def test_a_chain_of_jumps_is_followed_within_the_tick_that_reaches_it() -> None:
+    reached, current = _fly_jump_chain(repeat=2)  # 1->2->1->2->1, then both exhausted: 6 steps
+    assert reached == [0, 3] and current == [0, 3]
+
+
+def test_a_chain_longer_than_a_tick_goes_on_next_tick_and_completes() -> None:
+    reached, current = _fly_jump_chain(repeat=6)  # 12 jumps and 2 steps on: two ticks
+    assert reached == [0, 3]
+    assert current[0] == 0 and current[-1] == 3 and len(current) == 3 and current[1] in (1, 2)
 
 
 def test_a_jump_to_itself_or_outside_the_mission_is_refused_and_the_mission_kept() -> None:
