@@ -17,6 +17,9 @@
    loop waits for a core held by the subscriber process or by another program (a lockstep run
    is CPU-bound; at real-time speed the loop sleeps between ticks). subscriber_cpu_s is the
    subscriber process's CPU seconds during one flight, for the record.
+5. realtime_late_*: the same hover at speedup 1 for --realtime-s with Zenoh on (publishing
+   to the subscriber) and off: tick lateness against the wall schedule (p99 and max, ms) and
+   deadline misses (> 10 ms late), where "never slows the control loop" is what counts.
 All count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
 as a real client would: a subscriber in the same process would compete for the GIL.
 Prints a summary, or one JSON object with --json.
@@ -39,6 +42,7 @@ import zenoh
 
 from fcsitl.service.config import ServiceConfig
 from fcsitl.service.flight_script import FlightScript, ScriptAction
+from fcsitl.service.pacing import RealTimeStats
 from fcsitl.service.runtime import VehicleRuntime, run_paths
 from fcsitl.vehicle.interface import VehicleSnapshot
 from fcsitl.zenoh.config import ZenohConfig
@@ -87,9 +91,9 @@ class Subscriber:
         return int(out.strip())
 
 
-def _config(tmp: str) -> ServiceConfig:
+def _config(tmp: str, speedup: float = 0.0) -> ServiceConfig:
     return ServiceConfig.model_validate({
-        "speedup": 0.0, "log_dir": tmp,
+        "speedup": speedup, "log_dir": tmp,
         "mavlink": {"gcs_local_port": 0, "api_local_port": 0,
                     "gcs_remote": "127.0.0.1:9", "api_remote": "127.0.0.1:9"},
         "zenoh": {"listen": ["tcp/127.0.0.1:0"]},
@@ -119,23 +123,23 @@ def child_cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def flight_without_zenoh(seconds: float) -> tuple[float, float]:
-    """(wall seconds, process CPU seconds) of the same lockstep hover with Zenoh off."""
+def flight_without_zenoh(seconds: float, speedup: float = 0.0) -> tuple[float, float, RealTimeStats]:
+    """(wall seconds, process CPU seconds, tick lateness) of the same hover with Zenoh off."""
     with tempfile.TemporaryDirectory() as tmp:
-        config = ServiceConfig.model_validate({**_config(tmp).model_dump(), "zenoh": {"enabled": False}})
+        config = ServiceConfig.model_validate({**_config(tmp, speedup).model_dump(), "zenoh": {"enabled": False}})
         script = FlightScript([ScriptAction(at_s=0.5, do="arm"), ScriptAction(at_s=1.0, do="takeoff")],
                               report=lambda _: None)
         runtime = VehicleRuntime(config, run_paths(config), script=script)
         cpu = process_cpu_s()
         start = time.perf_counter()
         asyncio.run(runtime.run(asyncio.Event(), duration_s=seconds))
-        return time.perf_counter() - start, process_cpu_s() - cpu
+        return time.perf_counter() - start, process_cpu_s() - cpu, runtime.realtime_stats()
 
 
-def flight(seconds: float) -> tuple[dict, VehicleSnapshot]:
-    """Publisher share of the control loop's wall time during a lockstep hover."""
+def flight(seconds: float, speedup: float = 0.0) -> tuple[dict, VehicleSnapshot]:
+    """Publisher share of the control loop's wall time during a hover (lockstep by default)."""
     with tempfile.TemporaryDirectory() as tmp:
-        config = _config(tmp)
+        config = _config(tmp, speedup)
         script = FlightScript([ScriptAction(at_s=0.5, do="arm"), ScriptAction(at_s=1.0, do="takeoff")],
                               report=lambda _: None)
         runtime = VehicleRuntime(config, run_paths(config), script=script)
@@ -151,7 +155,10 @@ def flight(seconds: float) -> tuple[dict, VehicleSnapshot]:
         sub_cpu = child_cpu_s(subscriber.proc.pid) - sub_cpu
         stats = runtime.telemetry.stats
         snapshot = runtime.vehicle.snapshot()
+        late = runtime.realtime_stats()
     return {
+        "late_p99_ms": late.lateness_p99_ms, "late_max_ms": late.lateness_max_ms,
+        "misses": late.deadline_misses,
         "loop_overhead_pct": 100.0 * stats.busy_s / wall,
         "publish_us_per_msg": stats.busy_s / max(1, stats.published) * 1e6,
         "flight_sim_s": seconds, "flight_wall_s": wall, "flight_cpu_s": cpu,
@@ -189,7 +196,7 @@ def slowdown(seconds: float, repeats: int) -> dict:
     subscriber process) and off, alternated `repeats` times."""
     on, off, cpu_on, cpu_off = [], [], [], []
     for _ in range(repeats):
-        wall, cpu = flight_without_zenoh(seconds)
+        wall, cpu, _ = flight_without_zenoh(seconds)
         off.append(wall)
         cpu_off.append(cpu)
         flown = flight(seconds)[0]
@@ -203,12 +210,24 @@ def slowdown(seconds: float, repeats: int) -> dict:
             "cpu_zenoh_on_s": c_on, "cpu_zenoh_off_s": c_off}
 
 
+def realtime(seconds: float) -> dict:
+    """Tick lateness at speedup 1 with Zenoh on (publishing to a subscriber) and off."""
+    _, _, off = flight_without_zenoh(seconds, speedup=1.0)
+    on = flight(seconds, speedup=1.0)[0]
+    return {"realtime_s": seconds,
+            "realtime_late_p99_ms_zenoh_on": on["late_p99_ms"], "realtime_late_p99_ms_zenoh_off": off.lateness_p99_ms,
+            "realtime_late_max_ms_zenoh_on": on["late_max_ms"], "realtime_late_max_ms_zenoh_off": off.lateness_max_ms,
+            "realtime_misses_zenoh_on": on["misses"], "realtime_misses_zenoh_off": off.deadline_misses,
+            "realtime_received": on["flight_received"], "realtime_published": on["flight_published"]}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--burst-s", type=float, default=2.0, help="wall seconds of the burst")
     parser.add_argument("--flight-s", type=float, default=20.0, help="sim seconds of the flight")
     parser.add_argument("--repeats", type=int, default=3, help="on/off flight pairs for loop_slowdown_pct")
+    parser.add_argument("--realtime-s", type=float, default=10.0, help="sim (= wall) seconds of each real-time flight")
     parser.add_argument("--count-subscriber", nargs=3, metavar=("ENDPOINT", "EXPR", "IDLE_S"),
                         help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -217,7 +236,9 @@ def main() -> None:
         count_samples(endpoint, expression, float(idle_s))
         return
     flown, snapshot = flight(args.flight_s)
-    result = {**burst(args.burst_s, snapshot), **flown, **slowdown(args.flight_s, args.repeats)}
+    flown = {k: v for k, v in flown.items() if not k.startswith(("late_", "misses"))}  # lockstep: none
+    result = {**burst(args.burst_s, snapshot), **flown, **slowdown(args.flight_s, args.repeats),
+              **realtime(args.realtime_s)}
     if args.json:
         print(json.dumps(result))
         return
