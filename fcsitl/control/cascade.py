@@ -55,6 +55,7 @@ class CascadeController:
         self._applied = AppliedWrench(thrust_N=self._hover_N, torque_frd_Nm=(0.0, 0.0, 0.0))
         self._command = AttitudeCommand(self._hover_N, 0.0, 0.0, 0.0)
         self._tick = 0
+        self._position_idle = False  # attitude-only ticks since the last position update
         self._nonfinite_events = 0
         self._internals: ControllerInternals | None = None  # built once per tick, on demand
 
@@ -66,6 +67,7 @@ class CascadeController:
         heading = yaw_of(estimate.quaternion_wxyz)
         self._command = AttitudeCommand(self._hover_N, 0.0, 0.0, heading if _isfinite(heading) else 0.0)
         self._tick = 0
+        self._position_idle = False
         self._internals = None
 
     def _safe_command(self, estimate: StateEstimate) -> AttitudeCommand:
@@ -75,10 +77,16 @@ class CascadeController:
         return AttitudeCommand(self._hover_N, 0.0, 0.0, heading if _isfinite(heading) else 0.0)
 
     def update(self, estimate: StateEstimate, setpoint: TrajectorySetpoint) -> PlantCommand:
-        """One tick: position law on its divider, attitude law, allocation -> plant command."""
+        """One tick: position law on its divider, attitude law, allocation -> plant command.
+        After attitude-only ticks the position law restarts at the estimate (its observers and
+        differentiators hold nothing from before the bypass) and runs at once."""
         self._internals = None
         if not estimate_finite(estimate):
             return self._hover_tick()
+        if self._position_idle:
+            self._position_idle = False
+            self.position_law.reset(estimate)
+            self._tick = 0
         if self._tick % self.position_divider == 0:
             cmd = self.position_law.update(
                 self.tick_dt_s * self.position_divider, estimate, setpoint, self._applied
@@ -95,6 +103,7 @@ class CascadeController:
     def update_attitude(self, estimate: StateEstimate, command: AttitudeCommand) -> PlantCommand:
         """Attitude-only tick (offboard attitude targets): bypasses the position law."""
         self._internals = None
+        self._position_idle = True
         if not estimate_finite(estimate):
             return self._hover_tick()
         if not (

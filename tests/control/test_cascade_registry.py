@@ -140,3 +140,29 @@ def test_idealised_actuation_and_attitude_only_ticks():
     hover = build_controller("nptsm2", quad_model())
     hover.reset(plant.estimate())
     assert isinstance(hover.update(plant.estimate(), _hold(0.0)), MotorCommand)
+
+
+@pytest.mark.parametrize("name", ["nptsm2", "nftsmc-eso"])
+def test_the_position_loop_restarts_at_the_estimate_after_attitude_only_ticks(name):
+    """A vehicle flown on attitude targets and handed back to position control: the first
+    position command is that of a position loop that never ran before the spell."""
+    model = quad_model(idealised=True)
+    flown, fresh = build_controller(name, model), build_controller(name, model)
+    plant = FixturePlant(model, pos=[0.0, 0.0, -1.0])
+    fly(flown, plant, _hold, 2.0)
+    fresh.reset(plant.estimate())
+    tilt = AttitudeCommand(model.mass_kg * model.gravity_m_s2, 0.15, 0.0, 0.3)
+    ratio = round(flown.tick_dt_s / 0.001)
+    for _ in range(round(1.5 / flown.tick_dt_s)):  # the vehicle drifts off on a tilt
+        estimate = plant.estimate()
+        command = flown.update_attitude(estimate, tilt)
+        fresh.update_attitude(estimate, tilt)
+        for _ in range(ratio):
+            plant.step(0.001, command)
+    assert plant.pos[1] > 0.5
+    estimate = plant.estimate()
+    flown.update(estimate, _hold(plant.t_s))
+    fresh.update(estimate, _hold(plant.t_s))
+    keys = ("thrust_cmd_N", "roll_cmd_rad", "pitch_cmd_rad", "yaw_cmd_rad")
+    assert [flown.internals().extra[k] for k in keys] == pytest.approx(
+        [fresh.internals().extra[k] for k in keys], rel=1e-9, abs=1e-12)
