@@ -226,7 +226,7 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--burst-s", type=float, default=2.0, help="wall seconds of the burst")
     parser.add_argument("--flight-s", type=float, default=20.0, help="sim seconds of the flight")
-    parser.add_argument("--repeats", type=int, default=3, help="on/off flight pairs for loop_slowdown_pct")
+    parser.add_argument("--repeats", type=int, default=5, help="on/off flight pairs for loop_slowdown_pct")
     parser.add_argument("--realtime-s", type=float, default=10.0, help="sim (= wall) seconds of each real-time flight")
     parser.add_argument("--count-subscriber", nargs=3, metavar=("ENDPOINT", "EXPR", "IDLE_S"),
                         help=argparse.SUPPRESS)
