@@ -27,7 +27,7 @@ from fcsitl.bench import report  # noqa: E402
 from fcsitl.bench.bench_gains import scenario_floor  # noqa: E402
 from fcsitl.bench.runner import run_flight  # noqa: E402
 from fcsitl.control.gains import load_controller_config  # noqa: E402
-from fcsitl.control.registry import controller_names, gains_path_for  # noqa: E402
+from fcsitl.control.registry import controller_names, gains_file, gains_path_for  # noqa: E402
 from sim.scenario import SCENARIO_DIR, load_scenario  # noqa: E402
 
 POSITION = ("x", "y", "z")
@@ -221,7 +221,7 @@ def _seed001_claims(by: dict[str, dict], floor: dict | None) -> list[str]:
 def _seed000_claims(by: dict[str, dict]) -> list[str]:
     lines = ["", "Claims (issue 3, seed 000):", ""]
     r = by["nptsm2"]
-    cfg = load_controller_config(gains_path_for("nptsm2"))
+    cfg = load_controller_config(gains_file(r["gains"], "bench result") if r["gains"] else gains_path_for("nptsm2"))
     t0 = {"position": cfg.position.observer.t0_s, "attitude": cfg.attitude.observer.t0_s}
     settle = r["observer_settle_by_channel_s"]
     ok = all(settle.get(c) is not None
