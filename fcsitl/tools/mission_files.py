@@ -75,7 +75,7 @@ def read_plan(text: str) -> tuple[list[PlanItem], list[str]]:
     if not isinstance(raw_items, list):
         raise MissionFileError("mission.items must be a list")
     items = []
-    jump_ids: dict[object, int] = {}  # doJumpId -> item index (the seq it is uploaded with)
+    jump_ids: dict[int, int] = {}  # doJumpId -> item index (the seq it is uploaded with)
     for index, raw in enumerate(raw_items):
         where = f"mission.items[{index}]"
         if not isinstance(raw, dict):
@@ -95,7 +95,7 @@ def read_plan(text: str) -> tuple[list[PlanItem], list[str]]:
         if not isinstance(command, int) or not isinstance(frame, int):
             raise MissionFileError(f"{where}: command and frame must be integers")
         values = tuple(_number(v, f"{where}.params[{i}]") for i, v in enumerate(params))
-        jump_ids[raw.get("doJumpId", index + 1)] = index
+        _add_jump_id(jump_ids, raw.get("doJumpId", index + 1), index)
         items.append(PlanItem(command, frame, values, bool(raw.get("autoContinue", True))))  # type: ignore[arg-type]
     items = [_jump_target_of_plan(item, jump_ids, f"mission.items[{i}]") for i, item in enumerate(items)]
     notes = []
@@ -110,15 +110,24 @@ def _with_jump_target(item: PlanItem, target: float) -> PlanItem:
     return PlanItem(item.command, item.frame, (target, *item.params[1:]), item.autocontinue)  # type: ignore[arg-type]
 
 
-def _jump_target_of_plan(item: PlanItem, jump_ids: dict[object, int], where: str) -> PlanItem:
+def _add_jump_id(jump_ids: dict[int, int], jump_id: object, index: int) -> None:
+    """Record item `index`'s doJumpId (QGC writes one per item; absent = its 1-based position)."""
+    if isinstance(jump_id, bool) or not isinstance(jump_id, int):
+        raise MissionFileError(f"mission.items[{index}]: doJumpId {jump_id!r} is not an integer")
+    if jump_id in jump_ids:
+        raise MissionFileError(f"mission.items[{index}]: doJumpId {jump_id} is also "
+                               f"mission.items[{jump_ids[jump_id]}]'s")
+    jump_ids[jump_id] = index
+
+
+def _jump_target_of_plan(item: PlanItem, jump_ids: dict[int, int], where: str) -> PlanItem:
     """A .plan DO_JUMP names its target by doJumpId (QGC); the vehicle wants the item's seq."""
     if item.command != DO_JUMP:
         return item
     target = item.params[0]
-    key = int(target) if math.isfinite(target) and target == int(target) else target
-    if key not in jump_ids:
+    if not (math.isfinite(target) and target == int(target) and int(target) in jump_ids):
         raise MissionFileError(f"{where}: DO_JUMP to doJumpId {target:g}, which no item has")
-    return _with_jump_target(item, float(jump_ids[key]))
+    return _with_jump_target(item, float(jump_ids[int(target)]))
 
 
 def read_wpl(text: str) -> list[PlanItem]:
@@ -127,6 +136,8 @@ def read_wpl(text: str) -> list[PlanItem]:
     if not lines or lines[0].split() != WPL_HEADER.split():
         raise MissionFileError(f"not a WPL file (first line must be {WPL_HEADER!r})")
     items = []
+    positions: dict[int, int] = {}  # row index -> item position (the seq it is uploaded with)
+    jump_lines: dict[int, int] = {}  # item position of a DO_JUMP -> its line number
     for number, line in enumerate(lines[1:], start=2):
         fields = line.split("\t") if "\t" in line else line.split()
         if len(fields) != 12:
@@ -139,10 +150,17 @@ def read_wpl(text: str) -> list[PlanItem]:
             raise MissionFileError(f"line {number}: bad number in {line!r}") from None
         if index == 0:
             continue
-        item = PlanItem(command, frame, params, bool(autocontinue))  # type: ignore[arg-type]
-        if command == DO_JUMP:  # its target counts the home row as 0; seqs start after it
-            item = _with_jump_target(item, params[0] - 1.0)
-        items.append(item)
+        if index in positions:
+            raise MissionFileError(f"line {number}: row index {index} used twice")
+        positions[index] = len(items)
+        if command == DO_JUMP:
+            jump_lines[len(items)] = number
+        items.append(PlanItem(command, frame, params, bool(autocontinue)))  # type: ignore[arg-type]
+    for position, number in jump_lines.items():  # a target is a row index (home = 0): the item's seq
+        target = items[position].params[0]
+        if not (math.isfinite(target) and target == int(target) and int(target) in positions):
+            raise MissionFileError(f"line {number}: DO_JUMP to row {target:g}, which is no mission item")
+        items[position] = _with_jump_target(items[position], float(positions[int(target)]))
     return items
 
 

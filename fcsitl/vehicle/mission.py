@@ -14,8 +14,9 @@ leg object means "retarget"). Items complete in order, at most one per tick:
 - NAV_DELAY: brake, wait `hold_s`. DO_CHANGE_SPEED: a cruise-speed change (`take_speed_change`);
 - DO_JUMP: the next item is `jump_seq`, `jump_repeat` times (counted per DO_JUMP item); then
   the mission goes on past it. Jumps are followed in the tick that arrives at them (at most
-  MAX_JUMPS_PER_TICK in a row; a longer chain goes on next tick), so a DO_JUMP is never the
-  item flown. A jump is no reached item; the counts restart with the mission;
+  MAX_JUMPS_PER_TICK in a row; a longer chain goes on next tick), when the mission begins and
+  when it goes on after a hold, so a DO_JUMP is never the item flown (a mission that ends on
+  one reports that last seq when COMPLETE). A jump is no reached item; the counts restart with the mission;
 - any other command: skipped.
 After the last item the mission is COMPLETE and the last leg is held (on the ground the vehicle
 idles); `begin` on the ground after completion restarts from item 0. autocontinue=False stops
@@ -160,6 +161,7 @@ class MissionExecutor:
         self.started = True
         self._waiting = self._entered = False
         self._leg = self._takeoff_leg = None
+        self._resolve_jumps()
         if landed and not self.complete and self.items[self.current].command != C.NAV_TAKEOFF:
             height_m = max(param(params, "MIS_TAKEOFF_ALT"), self._first_height_m())
             target = (position_ned_m[0], position_ned_m[1], self._home_down_m - height_m)
@@ -290,7 +292,8 @@ class MissionExecutor:
         self.reached_count += 1
         self._waiting = not item.autocontinue
         self._advance()
-        self._resolve_jumps()
+        if not self._waiting:  # a held mission follows its jumps when it goes on
+            self._resolve_jumps()
 
     def _advance(self) -> None:
         if self.current + 1 >= len(self.items):

@@ -216,6 +216,46 @@ def test_a_chain_longer_than_a_tick_goes_on_next_tick_and_completes() -> None:
     assert current[0] == 0 and current[-1] == 3 and len(current) == 3 and current[1] in (1, 2)
 
 
+def test_a_mission_starting_on_a_jump_takes_off_for_the_item_it_jumps_to() -> None:
+    sim = Sim()
+    items = (
+        do(0, JUMP, jump_seq=2, jump_repeat=1),
+        at(1, WP, 0.0, 0.0, 40.0),  # never flown first: no implicit climb to 40 m
+        do(2, TAKEOFF, altitude_amsl_m=HOME.altitude_amsl_m + 4.0),
+        at(3, WP, 4.0, 0.0, 4.0, acceptance_radius_m=0.5),
+    )
+    assert sim.vehicle.set_mission(items).accepted
+    assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
+    assert sim.vehicle.arm(force=False).accepted
+    sim.tick()
+    assert sim.vehicle.mission_progress().current_seq == 2  # the jump was taken on entering MISSION
+    heights = []
+    seen = reached_log(sim, lambda s: heights.append(s.height_m) or s.vehicle.mission_progress().reached_seq == 3, 60.0)
+    assert seen == [2, 3] and max(heights) < 5.0
+
+
+def test_a_held_mission_keeps_its_jump_for_when_it_goes_on() -> None:
+    sim = Sim()
+    sim.arm_and_takeoff()
+    items = (
+        at(0, WP, 4.0, 0.0, 3.0, acceptance_radius_m=0.5),
+        at(1, WP, 4.0, 4.0, 3.0, acceptance_radius_m=0.5, autocontinue=False),
+        do(2, JUMP, jump_seq=0, jump_repeat=1),
+        at(3, WP, 0.0, 4.0, 3.0, acceptance_radius_m=0.5),
+    )
+    assert sim.vehicle.set_mission(items).accepted
+    assert sim.vehicle.set_mode(FlightMode.MISSION).accepted
+    assert reached_log(sim, lambda s: s.vehicle.mission_progress().reached_seq == 1, 60.0) == [0, 1]
+    sim.run(2.0)
+    assert sim.vehicle.mission_progress().current_seq == 2  # held after item 1: the jump waits
+    assert sim.vehicle.set_mission_current(2).accepted  # go on: the jump is taken now
+    assert reached_log(sim, lambda s: s.vehicle.mission_progress().reached_count == 4, 60.0) == [0, 1]
+    sim.run(2.0)  # back to 0, then held again after 1
+    assert sim.vehicle.mission_progress().current_seq == 2
+    assert sim.vehicle.set_mission_current(2).accepted  # the jump is spent: on to 3
+    assert reached_log(sim, lambda s: s.vehicle.mission_progress().state == COMPLETE, 60.0) == [3]
+
+
 def test_a_jump_to_itself_or_outside_the_mission_is_refused_and_the_mission_kept() -> None:
     sim = Sim()
     kept = (at(0, WP, 5.0, 0.0, 3.0),)

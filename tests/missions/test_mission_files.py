@@ -104,3 +104,23 @@ def test_a_do_jump_target_is_a_seq_on_the_wire_and_a_doJumpId_or_wpl_row_in_file
     wpl = write_wpl(items, HOME)
     assert wpl.splitlines()[4].split("\t")[3:5] == ["177", "1.00000000"]  # header, home row 0, then rows 1..3; target row 1
     assert same_items(read_wpl(wpl), items)
+
+
+def test_ambiguous_jump_ids_and_targets_are_refused_with_the_place_named():
+    plan = json.loads(_plan_with_jump(1))
+    plan["mission"]["items"][1]["doJumpId"] = 1
+    with pytest.raises(MissionFileError, match=r"items\[1\]: doJumpId 1 is also mission.items\[0\]'s"):
+        read_plan(json.dumps(plan))
+    for bad in ([1], True, "1"):
+        plan["mission"]["items"][1]["doJumpId"] = bad
+        with pytest.raises(MissionFileError, match=r"items\[1\]: doJumpId .* is not an integer"):
+            read_plan(json.dumps(plan))
+    items, _ = read_plan(_plan_with_jump(1))
+    rows = write_wpl(items, HOME).splitlines()
+    renumbered = [rows[0], rows[1], rows[2].replace("1\t", "5\t", 1), rows[3], rows[4]]
+    jump = renumbered[4].split("\t")
+    assert read_wpl("\n".join([*renumbered[:4], "\t".join([*jump[:4], "5.00000000", *jump[5:]])]))[2].params[0] == 0.0
+    for target, what in (("0.00000000", "row 0"), ("9.00000000", "row 9")):
+        line = "\t".join([*jump[:4], target, *jump[5:]])
+        with pytest.raises(MissionFileError, match=rf"line 5: DO_JUMP to {what}, which is no mission item"):
+            read_wpl("\n".join([*rows[:4], line]))
