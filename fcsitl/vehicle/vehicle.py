@@ -597,8 +597,9 @@ class Vehicle:
     def _telemetry_health(self, inputs: VehicleInputs | None) -> SensorHealth:
         """The inputs' sensor health with prearm_ok from the pre-arm checks, re-evaluated when
         a sensor's health, the GPS fix, the estimate's validity, the failsafe, landing or
-        termination change and at least every PREARM_TELEMETRY_PERIOD_S of sim time (battery
-        level and geofence, which change gradually; arming itself always runs the checks afresh)."""
+        termination change and at least every PREARM_TELEMETRY_PERIOD_S of sim time (so battery
+        level, position against the geofence and parameter changes show within that period;
+        arming itself always runs the checks afresh)."""
         health = inputs.health if inputs is not None else SensorHealth()
         key = (math.floor(self._t_s / PREARM_TELEMETRY_PERIOD_S), self._estimate_valid,
                self._commander.terminated, health, self._gps_ok(), self._fs_state.active,

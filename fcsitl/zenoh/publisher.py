@@ -1,9 +1,9 @@
 """Publish one vehicle's telemetry keys on sim time and answer its queryables.
 
 Called from the control loop at the ticks where something is due (`wants_tick`: a periodic
-key, a fault edge, a change of the fault set, or the status look, made at each of those ticks
-and at least every CHANGE_CHECK_PERIOD_S of sim time: with the default 20 Hz `state` the looks
-ride on its ticks and cost no tick of their own). Per published sample: build the payload document
+key, a fault edge, a change of the fault set, or the status look, made at each tick that
+publishes a key built from the vehicle snapshot and at least every CHANGE_CHECK_PERIOD_S of sim
+time: with the default 20 Hz `state` the looks ride on its ticks and cost no tick of their own). Per published sample: build the payload document
 (fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
 put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
 the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
@@ -44,6 +44,7 @@ logger = logging.getLogger(__name__)
 JSON = zenoh.Encoding.APPLICATION_JSON
 KEYS = ("state", "status", "control", "observer", "faults", "truth")
 CHANGE_CHECK_PERIOD_S = 0.05  # longest sim time (s) between two looks for a status change
+SNAPSHOT_KEYS = frozenset({"state", "status", "control", "observer"})  # built from VehicleSnapshot
 
 
 class TelemetrySource(Protocol):
@@ -109,19 +110,22 @@ class TelemetryPublisher:
         return t_s >= self.next_due_s or self._source.plant.faults.version != self._faults_version
 
     def on_tick(self, t_s: float, truth: TruthState) -> None:
-        """Publish the keys due at sim time `t_s`; status when it changed (looked at on every
-        call, which comes at least every CHANGE_CHECK_PERIOD_S of sim time) and faults when
-        they changed (at the tick of each fault edge and of each change to the fault set)."""
+        """Publish the keys due at sim time `t_s`; status when it changed (looked at with
+        every snapshot-based key and at least every CHANGE_CHECK_PERIOD_S of sim time) and
+        faults when they changed (at the tick of each fault edge and of each change to the
+        fault set)."""
         start = time.perf_counter()
         self.t_s = t_s
         due = self._schedule.due(t_s)
-        self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
-        snapshot = self._source.vehicle.snapshot()  # cached by the vehicle for this tick
-        status_sig = self._status_now(snapshot)
-        if status_sig != self._status_signature:
-            self._status_signature = status_sig
-            if "status" not in due:
-                due.append("status")
+        snapshot = None
+        if t_s + 1e-9 >= self._next_change_check_s or not SNAPSHOT_KEYS.isdisjoint(due):
+            self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
+            snapshot = self._source.vehicle.snapshot()  # cached by the vehicle for this tick
+            status_sig = self._status_now(snapshot)
+            if status_sig != self._status_signature:
+                self._status_signature = status_sig
+                if "status" not in due:
+                    due.append("status")
         faults = self._source.plant.faults
         if faults.version != self._faults_version or t_s + 1e-9 >= self._next_fault_edge_s:
             self._faults_version = faults.version
@@ -150,12 +154,14 @@ class TelemetryPublisher:
             return (faults.version,)
         return (faults.version, *(f.active(t_s) for _, f in faults.items()))
 
-    def _payload(self, key: str, t_s: float, snapshot: VehicleSnapshot, truth: TruthState) -> Document:
+    def _payload(self, key: str, t_s: float, snapshot: VehicleSnapshot | None, truth: TruthState) -> Document:
+        """The document of `key`; `snapshot` is not None whenever a SNAPSHOT_KEYS key is due."""
         src, name = self._source, self.vehicle
         if key == "truth":
             return truth_payload(name, truth)
         if key == "faults":
             return faults_payload(name, t_s, src.plant.faults.items())
+        assert snapshot is not None
         if key == "state":
             return state_payload(name, snapshot)
         if key == "status":
@@ -165,7 +171,7 @@ class TelemetryPublisher:
                                    src.controller.applied())
         return observer_payload(name, src.controller_name, snapshot.t_s, snapshot.internals)
 
-    def _publish(self, key: str, t_s: float, snapshot: VehicleSnapshot, truth: TruthState) -> None:
+    def _publish(self, key: str, t_s: float, snapshot: VehicleSnapshot | None, truth: TruthState) -> None:
         try:
             data = encode(self._payload(key, t_s, snapshot, truth))
         except ValueError:

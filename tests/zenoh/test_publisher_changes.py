@@ -97,7 +97,7 @@ def test_a_status_change_is_published_within_the_look_period(monkeypatch):
     monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {"t_s": t, "armed": vehicle.armed})
 
     def arm(t: float) -> None:
-        if abs(t - 0.3) < 1e-9:
+        if t >= 0.301:  # between two looks
             vehicle.armed = True
 
     try:
@@ -105,4 +105,4 @@ def test_a_status_change_is_published_within_the_look_period(monkeypatch):
     finally:
         publisher.close()
     armed_at = [doc["t_s"] for key, doc in recorder.sent if key == "status" and doc["armed"]]
-    assert armed_at and 0.3 <= armed_at[0] <= 0.3 + CHANGE_CHECK_PERIOD_S + TICK_S
+    assert armed_at and 0.301 <= armed_at[0] <= 0.301 + CHANGE_CHECK_PERIOD_S + TICK_S
