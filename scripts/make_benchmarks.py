@@ -319,9 +319,11 @@ STATIC["seed000"] = """### Notes
 - **Chattering.** `nptsm1`, `ptsm` and `ntsmc` use sign-type switching (Gao's law, the PT
   reaching law, and `ptsm`'s singular surface): their estimates keep leaving the 5 % band
   because their inputs chatter, and their TV is one to two orders of magnitude above `nptsm2`'s.
-- **ISE** on this scenario is millimetre-level for the sliding-mode laws (the vehicle starts on
-  the reference); `nptsm1`'s discontinuous reaching term tracks almost as tightly as `nptsm2`
-  on x and y (see the table) at ~40x the torque chattering.
+- **ISE** on this scenario is millimetre-level for `nptsm2`, `nptsm1` and `ntsmc` (the vehicle
+  starts on the reference); `nptsm1`'s discontinuous reaching term tracks almost as tightly as
+  `nptsm2` on x and y (see the table) at ~40x the torque chattering. `ptsm`'s chattering keeps
+  motors saturated, and the allocation lowers the collective thrust to keep roll/pitch
+  authority (as PX4's does), which costs it altitude.
 """
 
 STATIC["pending"] = ("*Not yet available:* this section is filled by the same script once "

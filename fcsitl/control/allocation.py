@@ -5,9 +5,10 @@ and spin sign c_i (VehicleModel docstring): the wrench is r x F with F = (0, 0, 
     T     = sum T_i
     tau_x = -sum y_i*T_i,   tau_y = sum x_i*T_i,   tau_z = sum c_i*k_m*T_i
 (nptsm.md section 7 allocation, with the NED/FRD signs). Priorities under saturation
-(each motor in [0, T_max]): collective thrust first (clamped to [0, n*T_max]), then roll/pitch
-(their differential is scaled down until it fits), then yaw (scaled down first, to what the
-remaining headroom allows). The applied wrench is recomputed from the clamped motor thrusts.
+(each motor in [0, T_max]), as PX4's multicopter allocation without airmode: roll/pitch
+first, the collective thrust (clamped to [0, n*T_max]) lowered, never raised, to make room for
+their differential at the top; what still does not fit scales roll/pitch down together; yaw
+last (scaled down first, to what the remaining headroom allows). The applied wrench is recomputed from the clamped motor thrusts.
 The command is normalised u_i = T_i / T_max.
 
 `IdealisedActuation`: thrust and torques applied directly (seed 001 set-up), clamped to the
@@ -84,9 +85,10 @@ class QuadXAllocator:
         if (0.0 <= m0 <= t_max and 0.0 <= m1 <= t_max
                 and 0.0 <= m2 <= t_max and 0.0 <= m3 <= t_max):
             return m0, m1, m2, m3
-        base = (c0 * thrust, c1 * thrust, c2 * thrust, c3 * thrust)
         diff = (a0 * tau_x + b0 * tau_y, a1 * tau_x + b1 * tau_y,
                 a2 * tau_x + b2 * tau_y, a3 * tau_x + b3 * tau_y)
+        thrust = self._thrust_with_room(thrust, diff)
+        base = (c0 * thrust, c1 * thrust, c2 * thrust, c3 * thrust)
         alpha = _largest_fraction(base, diff, t_max)
         rp = (base[0] + alpha * diff[0], base[1] + alpha * diff[1],
               base[2] + alpha * diff[2], base[3] + alpha * diff[3])
@@ -96,6 +98,17 @@ class QuadXAllocator:
             _clamp(rp[0] + beta * yaw[0], t_max), _clamp(rp[1] + beta * yaw[1], t_max),
             _clamp(rp[2] + beta * yaw[2], t_max), _clamp(rp[3] + beta * yaw[3], t_max),
         )
+
+    def _thrust_with_room(self, thrust_N: float, diff: tuple[float, ...]) -> float:
+        """Collective thrust (N) lowered, never raised, so that the roll/pitch differential
+        `diff` (N per motor) fits below T_max; when it cannot fit at any collective, lowered to
+        the collective that centres it (where the most of it fits)."""
+        t_max = self._t_max
+        collective = [row[0] for row in self._rows]
+        high = min((t_max - d) / c for c, d in zip(collective, diff))  # top motor at T_max
+        low = max(-d / c for c, d in zip(collective, diff))  # bottom motor at 0
+        fit = high if low <= high else 0.5 * (low + high)
+        return thrust_N if thrust_N <= fit else max(fit, 0.0)
 
     def wrench(self, motor_thrust_N: tuple[float, float, float, float]) -> AppliedWrench:
         """Thrust and torques produced by the given motor thrusts."""

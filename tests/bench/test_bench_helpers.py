@@ -13,8 +13,7 @@ def test_paper1_flies_nptsm2_with_its_scenario_gains():
     assert gains_path_for_flight("paper1-helix", "nftsmc-eso") is None
     assert gains_path_for_flight("fault-track", "nptsm2") == gains_path_for("nptsm2-ideal")
     assert gains_path_for_flight("fault-track", "nptsm1") is None
-    assert gains_path_for_flight("paper2-et", "nptsm2") == gains_path_for("nptsm2-paper2")
-    assert gains_path_for_flight("paper4-draganfly", "nptsm2") is None  # no bench file: default gains
+    assert gains_path_for_flight("paper2-et", "nptsm2") is None  # no bench file: default gains
 
 
 def test_bad_bench_file_names_the_key(tmp_path):

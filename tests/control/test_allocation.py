@@ -1,4 +1,4 @@
-"""Quad-X allocation: exact round trip, saturation priorities, idealised actuation."""
+"""Quad-X allocation: exact round trip, saturation priorities (roll/pitch, then thrust, then yaw), idealised actuation."""
 
 import math
 
@@ -39,15 +39,19 @@ def test_motor_signs_follow_the_px4_x_layout():
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.floats(4.0, 28.0), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-2.0, 2.0))
-def test_yaw_gives_way_first_then_roll_pitch_collective_kept(thrust, tx, ty, tz):
+@given(st.floats(4.0, 36.0), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-2.0, 2.0))
+def test_roll_pitch_keep_authority_thrust_gives_way_then_yaw(thrust, tx, ty, tz):
     command, applied = ALLOC.apply(thrust, tx, ty, tz)
     assert all(0.0 <= u <= 1.0 for u in command.normalised)
-    assert math.isclose(applied.thrust_N, min(thrust, 32.0), rel_tol=1e-9)
+    # The collective is lowered, never raised (PX4 without airmode) ...
+    assert applied.thrust_N <= min(thrust, 32.0) + 1e-9
     _, rp_only = ALLOC.apply(thrust, tx, ty, 0.0)
     ax, ay = applied.torque_frd_Nm[:2]
     bx, by = rp_only.torque_frd_Nm[:2]
-    # A yaw demand never takes roll/pitch authority away (it is desaturated first) ...
+    # ... so a roll/pitch demand that fits at some lower collective is met in full, ...
+    if thrust >= 8.0 and abs(tx) + abs(ty) <= 2.0 * 0.1767766953 * 8.0 * 0.5:
+        assert math.isclose(bx, tx, abs_tol=1e-9) and math.isclose(by, ty, abs_tol=1e-9)
+    # a yaw demand never takes roll/pitch authority away (it is desaturated first) ...
     assert math.hypot(ax, ay) >= math.hypot(bx, by) - 1e-9
     # ... roll/pitch are scaled together, keeping their direction, never amplified ...
     assert abs(ax * ty - ay * tx) < 1e-9 and math.hypot(ax, ay) <= math.hypot(tx, ty) + 1e-9
@@ -55,10 +59,19 @@ def test_yaw_gives_way_first_then_roll_pitch_collective_kept(thrust, tx, ty, tz)
     yaw = applied.torque_frd_Nm[2]
     assert math.copysign(1.0, tz) * yaw >= -1e-12 and abs(yaw) <= abs(tz) + 1e-12
 
-def test_roll_pitch_scaled_when_infeasible():
-    _, applied = ALLOC.apply(30.0, 3.0, 0.0, 0.5)
-    assert math.isclose(applied.thrust_N, 30.0, rel_tol=1e-12)
-    assert 0.0 < applied.torque_frd_Nm[0] < 3.0
+
+def test_full_thrust_gives_way_to_a_roll_demand():
+    _, applied = ALLOC.apply(32.0, 0.5, 0.0, 0.0)  # every motor at T_max: no differential left
+    assert math.isclose(applied.torque_frd_Nm[0], 0.5, rel_tol=1e-12)
+    assert math.isclose(applied.thrust_N, 32.0 - 0.5 / 0.1767766953, rel_tol=1e-9)  # top motors at T_max
+    _, hover = ALLOC.apply(16.0, 0.5, 0.0, 0.0)  # room enough: thrust untouched
+    assert math.isclose(hover.thrust_N, 16.0, rel_tol=1e-12)
+
+
+def test_roll_pitch_scaled_when_infeasible_at_any_collective():
+    _, applied = ALLOC.apply(30.0, 3.0, 0.0, 0.5)  # 3 N m needs more than 0..T_max across the arms
+    assert math.isclose(applied.thrust_N, 16.0, rel_tol=1e-12)  # centred: the most roll fits
+    assert math.isclose(applied.torque_frd_Nm[0], 2.0 * 0.1767766953 * 8.0, rel_tol=1e-9)
     assert abs(applied.torque_frd_Nm[2]) < 1e-12  # no headroom left for yaw
 
 
