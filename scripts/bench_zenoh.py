@@ -17,9 +17,10 @@
    loop waits for a core held by the subscriber process or by another program (a lockstep run
    is CPU-bound; at real-time speed the loop sleeps between ticks). subscriber_cpu_s is the
    subscriber process's CPU seconds during one flight, for the record.
-5. realtime_late_*: the same hover at speedup 1 for --realtime-s with Zenoh on (publishing
-   to the subscriber) and off: tick lateness against the wall schedule (p99 and max, ms) and
-   deadline misses (> 10 ms late), where "never slows the control loop" is what counts.
+5. realtime_late_*: the same hover at speedup 1 for --realtime-s, twice with Zenoh on
+   (publishing to the subscriber) and twice off, alternated: tick lateness against the wall
+   schedule (p99 and max of the worse flight, ms) and deadline misses (> 10 ms late, summed),
+   where "never slows the control loop" is what counts.
 All count what a subscriber in a separate process (connected over tcp/127.0.0.1) receives,
 as a real client would: a subscriber in the same process would compete for the GIL.
 Prints a summary, or one JSON object with --json.
@@ -211,14 +212,25 @@ def slowdown(seconds: float, repeats: int) -> dict:
 
 
 def realtime(seconds: float) -> dict:
-    """Tick lateness at speedup 1 with Zenoh on (publishing to a subscriber) and off."""
-    _, _, off = flight_without_zenoh(seconds, speedup=1.0)
-    on = flight(seconds, speedup=1.0)[0]
+    """Tick lateness at speedup 1 with Zenoh on (publishing to a subscriber) and off: two
+    pairs in the order off, on, on, off; the worse flight of each kind is reported."""
+    on, off = [], []
+    for zenoh_on in (False, True, True, False):
+        if zenoh_on:
+            flown = flight(seconds, speedup=1.0)[0]
+            on.append((flown["late_p99_ms"], flown["late_max_ms"], flown["misses"],
+                       flown["flight_received"], flown["flight_published"]))
+        else:
+            late = flight_without_zenoh(seconds, speedup=1.0)[2]
+            off.append((late.lateness_p99_ms, late.lateness_max_ms, late.deadline_misses))
     return {"realtime_s": seconds,
-            "realtime_late_p99_ms_zenoh_on": on["late_p99_ms"], "realtime_late_p99_ms_zenoh_off": off.lateness_p99_ms,
-            "realtime_late_max_ms_zenoh_on": on["late_max_ms"], "realtime_late_max_ms_zenoh_off": off.lateness_max_ms,
-            "realtime_misses_zenoh_on": on["misses"], "realtime_misses_zenoh_off": off.deadline_misses,
-            "realtime_received": on["flight_received"], "realtime_published": on["flight_published"]}
+            "realtime_late_p99_ms_zenoh_on": max(f[0] for f in on),
+            "realtime_late_p99_ms_zenoh_off": max(f[0] for f in off),
+            "realtime_late_max_ms_zenoh_on": max(f[1] for f in on),
+            "realtime_late_max_ms_zenoh_off": max(f[1] for f in off),
+            "realtime_misses_zenoh_on": sum(f[2] for f in on),
+            "realtime_misses_zenoh_off": sum(f[2] for f in off),
+            "realtime_received": sum(f[3] for f in on), "realtime_published": sum(f[4] for f in on)}
 
 
 def main() -> None:
