@@ -30,6 +30,18 @@ from sim.types import PlantCommand
 _isfinite = math.isfinite
 
 
+def _advanced(command: AttitudeCommand, dt_s: float) -> AttitudeCommand:
+    """The position law's last command moved `dt_s` (s) along its own reference Euler rates:
+    between position-loop samples the attitude reference keeps moving as its rate feed-forward
+    says, instead of a held value that contradicts it."""
+    roll_rate, pitch_rate, yaw_rate = command.euler_rate_rad_s
+    if roll_rate == 0.0 and pitch_rate == 0.0 and yaw_rate == 0.0:
+        return command
+    return command._replace(roll_rad=command.roll_rad + roll_rate * dt_s,
+                            pitch_rad=command.pitch_rad + pitch_rate * dt_s,
+                            yaw_rad=command.yaw_rad + yaw_rate * dt_s)
+
+
 class CascadeController:
     """FlightController composed of (PositionLaw, AttitudeLaw, actuator stage)."""
 
@@ -87,7 +99,8 @@ class CascadeController:
             self._position_idle = False
             self.position_law.reset(estimate)
             self._tick = 0
-        if self._tick % self.position_divider == 0:
+        phase = self._tick % self.position_divider
+        if phase == 0:
             cmd = self.position_law.update(
                 self.tick_dt_s * self.position_divider, estimate, setpoint, self._applied
             )
@@ -96,9 +109,11 @@ class CascadeController:
                 and _isfinite(cmd.pitch_rad) and _isfinite(cmd.yaw_rad)
             ):
                 cmd = self._safe_command(estimate)
-            self._command = cmd
+            self._command = command = cmd
+        else:
+            command = _advanced(self._command, phase * self.tick_dt_s)
         self._tick += 1
-        return self._attitude_tick(estimate, self._command)
+        return self._attitude_tick(estimate, command)
 
     def update_attitude(self, estimate: StateEstimate, command: AttitudeCommand) -> PlantCommand:
         """Attitude-only tick (offboard attitude targets): bypasses the position law."""

@@ -166,3 +166,25 @@ def test_the_position_loop_restarts_at_the_estimate_after_attitude_only_ticks(na
     keys = ("thrust_cmd_N", "roll_cmd_rad", "pitch_cmd_rad", "yaw_cmd_rad")
     assert [flown.internals().extra[k] for k in keys] == pytest.approx(
         [fresh.internals().extra[k] for k in keys], rel=1e-9, abs=1e-12)
+
+
+def test_between_position_samples_the_attitude_reference_moves_with_its_rate():
+    model = quad_model()
+    ctl = build_controller("nptsm2", model)
+    assert ctl.position_divider > 1
+    plant = FixturePlant(model, pos=[0.0, 0.0, -1.0])
+    ctl.reset(plant.estimate())
+    seen = []
+    attitude_update = ctl.attitude_law.update
+
+    def spy(dt_s, estimate, command, applied):
+        seen.append(command.yaw_rad)
+        return attitude_update(dt_s, estimate, command, applied)
+
+    ctl.attitude_law.update = spy
+    for k in range(40):  # yaw turning at 0.5 rad/s
+        t = k * ctl.tick_dt_s
+        ctl.update(plant.estimate(), TrajectorySetpoint(t_s=t, position_ned_m=TARGET,
+                                                        yaw_rad=0.5 * t, yaw_rate_rad_s=0.5))
+    steps = [b - a for a, b in zip(seen[20:], seen[21:])]
+    assert all(step == pytest.approx(0.5 * ctl.tick_dt_s, rel=0.2) for step in steps), steps
