@@ -137,8 +137,9 @@ def flight_without_zenoh(seconds: float, speedup: float = 0.0) -> tuple[float, f
         return time.perf_counter() - start, process_cpu_s() - cpu, runtime.realtime_stats()
 
 
-def flight(seconds: float, speedup: float = 0.0) -> tuple[dict, VehicleSnapshot]:
-    """Publisher share of the control loop's wall time during a hover (lockstep by default)."""
+def flight(seconds: float, speedup: float = 0.0) -> tuple[dict, VehicleSnapshot, RealTimeStats]:
+    """Publisher share of the control loop's wall time during a hover (lockstep by default),
+    the last vehicle snapshot and the tick lateness."""
     with tempfile.TemporaryDirectory() as tmp:
         config = _config(tmp, speedup)
         script = FlightScript([ScriptAction(at_s=0.5, do="arm"), ScriptAction(at_s=1.0, do="takeoff")],
@@ -158,15 +159,13 @@ def flight(seconds: float, speedup: float = 0.0) -> tuple[dict, VehicleSnapshot]
         snapshot = runtime.vehicle.snapshot()
         late = runtime.realtime_stats()
     return {
-        "late_p99_ms": late.lateness_p99_ms, "late_max_ms": late.lateness_max_ms,
-        "misses": late.deadline_misses,
         "loop_overhead_pct": 100.0 * stats.busy_s / wall,
         "publish_us_per_msg": stats.busy_s / max(1, stats.published) * 1e6,
         "flight_sim_s": seconds, "flight_wall_s": wall, "flight_cpu_s": cpu,
         "subscriber_cpu_s": sub_cpu, "flight_published": stats.published,
         "flight_received": subscriber.count(), "flight_errors": stats.errors,
         "flight_msgs_per_sim_s": stats.published / seconds,
-    }, snapshot
+    }, snapshot, late
 
 
 def burst(seconds: float, snapshot: VehicleSnapshot) -> dict:
@@ -214,23 +213,22 @@ def slowdown(seconds: float, repeats: int) -> dict:
 def realtime(seconds: float) -> dict:
     """Tick lateness at speedup 1 with Zenoh on (publishing to a subscriber) and off: two
     pairs in the order off, on, on, off; the worse flight of each kind is reported."""
-    on, off = [], []
+    late: dict[bool, list[RealTimeStats]] = {True: [], False: []}
+    received = published = 0
     for zenoh_on in (False, True, True, False):
         if zenoh_on:
-            flown = flight(seconds, speedup=1.0)[0]
-            on.append((flown["late_p99_ms"], flown["late_max_ms"], flown["misses"],
-                       flown["flight_received"], flown["flight_published"]))
+            flown, _, stats = flight(seconds, speedup=1.0)
+            received += flown["flight_received"]
+            published += flown["flight_published"]
         else:
-            late = flight_without_zenoh(seconds, speedup=1.0)[2]
-            off.append((late.lateness_p99_ms, late.lateness_max_ms, late.deadline_misses))
-    return {"realtime_s": seconds,
-            "realtime_late_p99_ms_zenoh_on": max(f[0] for f in on),
-            "realtime_late_p99_ms_zenoh_off": max(f[0] for f in off),
-            "realtime_late_max_ms_zenoh_on": max(f[1] for f in on),
-            "realtime_late_max_ms_zenoh_off": max(f[1] for f in off),
-            "realtime_misses_zenoh_on": sum(f[2] for f in on),
-            "realtime_misses_zenoh_off": sum(f[2] for f in off),
-            "realtime_received": sum(f[3] for f in on), "realtime_published": sum(f[4] for f in on)}
+            stats = flight_without_zenoh(seconds, speedup=1.0)[2]
+        late[zenoh_on].append(stats)
+    result: dict = {"realtime_s": seconds}
+    for zenoh_on, name in ((True, "on"), (False, "off")):
+        result[f"realtime_late_p99_ms_zenoh_{name}"] = max(s.lateness_p99_ms for s in late[zenoh_on])
+        result[f"realtime_late_max_ms_zenoh_{name}"] = max(s.lateness_max_ms for s in late[zenoh_on])
+        result[f"realtime_misses_zenoh_{name}"] = sum(s.deadline_misses for s in late[zenoh_on])
+    return {**result, "realtime_received": received, "realtime_published": published}
 
 
 def main() -> None:
@@ -247,8 +245,7 @@ def main() -> None:
         endpoint, expression, idle_s = args.count_subscriber
         count_samples(endpoint, expression, float(idle_s))
         return
-    flown, snapshot = flight(args.flight_s)
-    flown = {k: v for k, v in flown.items() if not k.startswith(("late_", "misses"))}  # lockstep: none
+    flown, snapshot, _ = flight(args.flight_s)
     result = {**burst(args.burst_s, snapshot), **flown, **slowdown(args.flight_s, args.repeats),
               **realtime(args.realtime_s)}
     if args.json:

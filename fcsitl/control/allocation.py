@@ -8,8 +8,8 @@ and spin sign c_i (VehicleModel docstring): the wrench is r x F with F = (0, 0, 
 (each motor in [0, T_max]), as PX4's multicopter allocation without airmode: roll/pitch
 first, the collective thrust (clamped to [0, n*T_max]) lowered, never raised, to make room for
 their differential at the top; what still does not fit scales roll/pitch down together; yaw
-last (scaled down first, to what the remaining headroom allows). The applied wrench is recomputed from the clamped motor thrusts.
-The command is normalised u_i = T_i / T_max.
+last (scaled down first, to what the remaining headroom allows). The applied wrench is
+recomputed from the clamped motor thrusts. The command is normalised u_i = T_i / T_max.
 
 `IdealisedActuation`: thrust and torques applied directly (seed 001 set-up), clamped to the
 VehicleModel limits; returns a WrenchCommand.
@@ -48,7 +48,7 @@ def _largest_fraction(base: tuple[float, ...], delta: tuple[float, ...], upper: 
 class QuadXAllocator:
     """`apply(thrust_N, tau_x, tau_y, tau_z) -> (MotorCommand, AppliedWrench)`."""
 
-    __slots__ = ("_mix", "_rows", "_t_max", "_n")
+    __slots__ = ("_mix", "_rows", "_collective", "_t_max", "_n")
 
     def __init__(self, model: VehicleModel) -> None:
         n = len(model.motor_position_frd_m)
@@ -69,6 +69,7 @@ class QuadXAllocator:
         self._mix = tuple(tuple(float(v) for v in row) for row in mix)
         # per motor: (collective, roll, pitch, yaw) columns of the inverse mix
         self._rows = tuple(tuple(float(v) for v in inv[i, :]) for i in range(4))
+        self._collective = tuple(row[0] for row in self._rows)  # each motor's share of the thrust
 
     def motor_thrusts(
         self, thrust_N: float, tau_x: float, tau_y: float, tau_z: float
@@ -104,9 +105,8 @@ class QuadXAllocator:
         `diff` (N per motor) fits below T_max; when it cannot fit at any collective, lowered to
         the collective that centres it (where the most of it fits)."""
         t_max = self._t_max
-        collective = [row[0] for row in self._rows]
-        high = min((t_max - d) / c for c, d in zip(collective, diff))  # top motor at T_max
-        low = max(-d / c for c, d in zip(collective, diff))  # bottom motor at 0
+        high = min((t_max - d) / c for c, d in zip(self._collective, diff))  # top motor at T_max
+        low = max(-d / c for c, d in zip(self._collective, diff))  # bottom motor at 0
         fit = high if low <= high else 0.5 * (low + high)
         return thrust_N if thrust_N <= fit else max(fit, 0.0)
 

@@ -120,14 +120,21 @@ def _add_jump_id(jump_ids: dict[int, int], jump_id: object, index: int) -> None:
     jump_ids[jump_id] = index
 
 
+def _seq_of(target: float, seqs: dict[int, int]) -> int | None:
+    """The seq that a DO_JUMP's param1 names through `seqs` (file id -> seq), or None."""
+    if math.isfinite(target) and target == int(target):
+        return seqs.get(int(target))
+    return None
+
+
 def _jump_target_of_plan(item: PlanItem, jump_ids: dict[int, int], where: str) -> PlanItem:
     """A .plan DO_JUMP names its target by doJumpId (QGC); the vehicle wants the item's seq."""
     if item.command != DO_JUMP:
         return item
-    target = item.params[0]
-    if not (math.isfinite(target) and target == int(target) and int(target) in jump_ids):
-        raise MissionFileError(f"{where}: DO_JUMP to doJumpId {target:g}, which no item has")
-    return _with_jump_target(item, float(jump_ids[int(target)]))
+    seq = _seq_of(item.params[0], jump_ids)
+    if seq is None:
+        raise MissionFileError(f"{where}: DO_JUMP to doJumpId {item.params[0]:g}, which no item has")
+    return _with_jump_target(item, float(seq))
 
 
 def read_wpl(text: str) -> list[PlanItem]:
@@ -158,9 +165,10 @@ def read_wpl(text: str) -> list[PlanItem]:
         items.append(PlanItem(command, frame, params, bool(autocontinue)))  # type: ignore[arg-type]
     for position, number in jump_lines.items():  # a target is a row index (home = 0): the item's seq
         target = items[position].params[0]
-        if not (math.isfinite(target) and target == int(target) and int(target) in positions):
+        seq = _seq_of(target, positions)
+        if seq is None:
             raise MissionFileError(f"line {number}: DO_JUMP to row {target:g}, which is no mission item")
-        items[position] = _with_jump_target(items[position], float(positions[int(target)]))
+        items[position] = _with_jump_target(items[position], float(seq))
     return items
 
 

@@ -16,7 +16,8 @@ leg object means "retarget"). Items complete in order, at most one per tick:
   the mission goes on past it. Jumps are followed in the tick that arrives at them (at most
   MAX_JUMPS_PER_TICK in a row; a longer chain goes on next tick), when the mission begins and
   when it goes on after a hold, so a DO_JUMP is never the item flown (a mission that ends on
-  one reports that last seq when COMPLETE). A jump is no reached item; the counts restart with the mission;
+  one reports that last seq when COMPLETE). A jump is no reached item; the counts restart
+  with the mission;
 - any other command: skipped.
 After the last item the mission is COMPLETE and the last leg is held (on the ground the vehicle
 idles); `begin` on the ground after completion restarts from item 0. autocontinue=False stops

@@ -3,8 +3,8 @@
 Called from the control loop at the ticks where something is due (`wants_tick`: a periodic
 key, a fault edge, a change of the fault set, or the status look, made at each tick that
 publishes a key built from the vehicle snapshot and at least every CHANGE_CHECK_PERIOD_S of sim
-time: with the default 20 Hz `state` the looks ride on its ticks and cost no tick of their own). Per published sample: build the payload document
-(fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
+time: with the default 20 Hz `state` the looks ride on its ticks and cost no tick of their
+own). Per published sample: build the payload document (fcsitl/zenoh/samples.py), serialise it to JSON (pydantic-core's encoder) and hand one Zenoh
 put (CongestionControl.DROP) to the sender thread, so a slow or absent subscriber never blocks
 the loop (measured by scripts/bench_zenoh.py). A failing payload or put is counted and skipped, never raised.
 Queryables run on Zenoh's threads and only read cached bytes or thread-safe snapshots.
@@ -117,11 +117,9 @@ class TelemetryPublisher:
         start = time.perf_counter()
         self.t_s = t_s
         due = self._schedule.due(t_s)
-        snapshot = None
         if t_s + 1e-9 >= self._next_change_check_s or not SNAPSHOT_KEYS.isdisjoint(due):
             self._next_change_check_s = t_s + CHANGE_CHECK_PERIOD_S
-            snapshot = self._source.vehicle.snapshot()  # cached by the vehicle for this tick
-            status_sig = self._status_now(snapshot)
+            status_sig = self._status_now(self._source.vehicle.snapshot())
             if status_sig != self._status_signature:
                 self._status_signature = status_sig
                 if "status" not in due:
@@ -139,7 +137,7 @@ class TelemetryPublisher:
                 if "faults" not in due:
                     due.append("faults")
         for key in due:
-            self._publish(key, t_s, snapshot, truth)
+            self._publish(key, t_s, truth)
         self.next_due_s = min(self._schedule.earliest_s, self._next_change_check_s,
                               self._next_fault_edge_s) - 1e-9
         self.stats.busy_s += time.perf_counter() - start
@@ -154,14 +152,13 @@ class TelemetryPublisher:
             return (faults.version,)
         return (faults.version, *(f.active(t_s) for _, f in faults.items()))
 
-    def _payload(self, key: str, t_s: float, snapshot: VehicleSnapshot | None, truth: TruthState) -> Document:
-        """The document of `key`; `snapshot` is not None whenever a SNAPSHOT_KEYS key is due."""
+    def _payload(self, key: str, t_s: float, truth: TruthState) -> Document:
         src, name = self._source, self.vehicle
         if key == "truth":
             return truth_payload(name, truth)
         if key == "faults":
             return faults_payload(name, t_s, src.plant.faults.items())
-        assert snapshot is not None
+        snapshot = src.vehicle.snapshot()  # built once per tick by the vehicle
         if key == "state":
             return state_payload(name, snapshot)
         if key == "status":
@@ -171,9 +168,9 @@ class TelemetryPublisher:
                                    src.controller.applied())
         return observer_payload(name, src.controller_name, snapshot.t_s, snapshot.internals)
 
-    def _publish(self, key: str, t_s: float, snapshot: VehicleSnapshot | None, truth: TruthState) -> None:
+    def _publish(self, key: str, t_s: float, truth: TruthState) -> None:
         try:
-            data = encode(self._payload(key, t_s, snapshot, truth))
+            data = encode(self._payload(key, t_s, truth))
         except ValueError:
             self.stats.errors += 1
             if self.stats.errors == 1:

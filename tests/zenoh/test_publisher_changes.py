@@ -61,7 +61,7 @@ def test_a_fault_shorter_than_the_status_look_is_published_at_both_edges(monkeyp
     faults = FaultSet([fault])
     vehicle = _vehicle(armed=True, landed_state="IN_AIR")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {
         "t_s": t, "active": [f.active(t) for _, f in faults.items()]})
     try:
         _fly(publisher, 2.0)
@@ -76,7 +76,7 @@ def test_a_fault_added_between_samples_is_published_at_the_next_tick(monkeypatch
     faults = FaultSet()
     vehicle = _vehicle(armed=True, landed_state="IN_AIR")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {"t_s": t, "count": len(faults)})
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {"t_s": t, "count": len(faults)})
 
     def inject(t: float) -> None:
         if abs(t - 0.5) < 1e-9:
@@ -94,7 +94,7 @@ def test_a_status_change_is_published_within_the_look_period(monkeypatch):
     faults = FaultSet()
     vehicle = _vehicle(armed=False, landed_state="ON_GROUND")
     publisher, recorder = _publisher(faults, vehicle)
-    monkeypatch.setattr(publisher, "_payload", lambda key, t, snapshot, truth: {"t_s": t, "armed": vehicle.armed})
+    monkeypatch.setattr(publisher, "_payload", lambda key, t, truth: {"t_s": t, "armed": vehicle.armed})
 
     def arm(t: float) -> None:
         if t >= 0.301:  # between two looks
